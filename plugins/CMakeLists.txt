@@ -1,3 +1,6 @@
-add_subdirectory(core)
-add_subdirectory(epson)
-add_subdirectory(gripper)
+# One folder per plugin; each folder builds one shared library (and the static libraries it uses).
+foreach(plugin core epson gripper sim rgbd dataset)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${plugin}/CMakeLists.txt)
+    add_subdirectory(${plugin})
+  endif()
+endforeach()

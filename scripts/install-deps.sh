@@ -12,6 +12,7 @@ packages=(
   libpng-dev libjpeg62-turbo-dev
   libopencv-dev
   libeigen3-dev liborocos-kdl-dev
+  libopenni2-dev libtinyxml2-dev
 )
 for arg in "$@"; do
   case "$arg" in
