@@ -59,6 +59,7 @@ struct NodeHarness::Impl {
   const NodeType* node_type = nullptr;
   Value params{Value::Map{}};
   std::vector<ResourceBinding> resources;
+  std::vector<ResourceDecl> resource_decls;
   OnError on_error = OnError::kStop;
   std::optional<Duration> sync_tolerance;
   std::map<std::string, std::vector<Packet>, std::less<>> feeds;
@@ -85,8 +86,8 @@ NodeHarness::NodeHarness(std::string_view type, std::string_view node_yaml, Harn
   Value body;
   if (!parse_yaml(node_yaml, "<harness>", body, diags)) throw Error(diags.str());
   if (body.is_map()) {
-    const bool is_entry =
-        body.find("params") != nullptr || body.find("on_error") != nullptr || body.find("sync") != nullptr;
+    const bool is_entry = body.find("params") != nullptr || body.find("on_error") != nullptr ||
+                          body.find("sync") != nullptr || body.find("resources") != nullptr;
     if (is_entry) {
       if (const Value* p = body.find("params")) x.params = p->is_map() ? *p : Value(Value::Map{});
       if (const Value* oe = body.find("on_error"))
@@ -94,11 +95,27 @@ NodeHarness::NodeHarness(std::string_view type, std::string_view node_yaml, Harn
       if (const Value* s = body.find("sync"))
         if (const Value* t = s->find("tolerance_ms"); t != nullptr && t->is_number())
           x.sync_tolerance = seconds_to_duration(t->as_double() * 1e-3);
+      if (const Value* r = body.find("resources"); r != nullptr && r->is_map())
+        for (const auto& [slot, id] : r->as_map())
+          if (id.is_string()) x.resources.push_back({slot, id.as_string(), id.where()});
     } else {
       x.params = body;
     }
   } else if (!body.is_null()) {
     throw Error("<harness>: the node YAML must be a map of parameters or a node entry with 'params'");
+  }
+  if (!x.options.resources_yaml.empty()) {
+    Value res;
+    if (!parse_yaml(x.options.resources_yaml, "<harness resources>", res, diags)) throw Error(diags.str());
+    GraphSpec tmp;
+    parse_resources(res, tmp, diags);
+    if (diags.has_errors()) throw Error(diags.str());
+    x.resource_decls = std::move(tmp.resources);
+    for (const ResourceDecl& d : x.resource_decls) {
+      if (x.registry.find_resource(d.type) == nullptr)
+        throw Error(d.where.str() + ": unknown resource type '" + d.type + "'" +
+                    suggest(d.type, x.registry.resource_type_names(), "resource types"));
+    }
   }
   validate_params(x.node_type->spec.params, x.params, "node 'node' (" + x.type + ")", SourceLocation{"<harness>", 0, 0},
                   diags);
@@ -112,6 +129,26 @@ std::uint64_t NodeHarness::next_sequence(std::string_view input) {
   auto it = impl_->sequences.find(input);
   if (it == impl_->sequences.end()) it = impl_->sequences.emplace(std::string(input), 0).first;
   return it->second++;
+}
+
+void NodeHarness::provide_resource(std::string_view id, TypeId interface, std::string_view interface_name,
+                                   std::shared_ptr<Resource> resource) {
+  Impl& x = *impl_;
+  if (x.ran) throw Error("NodeHarness: provide() after run()");
+  if (resource == nullptr) throw Error("NodeHarness: provide('" + std::string(id) + "') with a null resource");
+  const std::string type = "_harness_resource_" + std::string(id);
+  ResourceType t;
+  t.name = type;
+  t.spec.summary = "a resource provided by the test";
+  t.spec.interface = interface;
+  t.spec.interface_name = std::string(interface_name);
+  t.make = [r = std::move(resource)] { return r; };
+  x.registry.add_builtin_resource(std::move(t));
+  ResourceDecl d;
+  d.id = std::string(id);
+  d.type = type;
+  d.where = SourceLocation{"<harness>", 0, 0};
+  x.resource_decls.push_back(std::move(d));
 }
 
 void NodeHarness::push(std::string_view input, Packet packet) {
@@ -146,6 +183,8 @@ Status NodeHarness::run() {
   node.params = x.params;
   node.on_error = x.on_error;
   node.sync_tolerance = x.sync_tolerance;
+  node.resources = x.resources;
+  g.resources = x.resource_decls;
   // Every declared input gets a feed, empty when nothing was pushed: a sink can be run on an empty
   // stream, and an unconnected input never hides a configure() error.
   for (const PortInfo& p : x.node_type->spec.inputs) x.feeds[p.name];

@@ -355,6 +355,12 @@ void PluginRegistry::add_builtin_node(NodeType t) {
   nodes_.insert_or_assign(std::move(name), std::move(t));
 }
 
+void PluginRegistry::add_builtin_resource(ResourceType t) {
+  std::string name = t.name;
+  t.spec.type_name = name;
+  resources_.insert_or_assign(std::move(name), std::move(t));
+}
+
 const NodeType* PluginRegistry::find_node(std::string_view name) const {
   auto it = nodes_.find(name);
   return it == nodes_.end() ? nullptr : &it->second;

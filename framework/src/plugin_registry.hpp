@@ -81,6 +81,7 @@ class PIPEKIT_EXPORT PluginRegistry final : public TypeCatalog {
 
   /// Adds a type built into the engine (no library).
   void add_builtin_node(NodeType t);
+  void add_builtin_resource(ResourceType t);
 
   /// Lazy loading. With a cache file, load_directory() dlopens only libraries the cache does not
   /// know (new or changed since it was written: path, size and modification time must match); the

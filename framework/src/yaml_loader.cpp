@@ -400,45 +400,6 @@ void parse_node(const std::string& id, const Value& v, GraphSpec& g, Diagnostics
   g.nodes.push_back(std::move(n));
 }
 
-void parse_resources(const Value& v, GraphSpec& g, Diagnostics& diags) {
-  if (!v.is_map()) {
-    if (!v.is_null()) diags.error(v.where(), "resources must be a map of id: {type, params}");
-    return;
-  }
-  for (const auto& [id, r] : v.as_map()) {
-    if (!valid_id(id)) diags.error(r.where(), "invalid resource id '" + id + "'");
-    bool dup = false;
-    for (const ResourceDecl& other : g.resources) {
-      if (other.id == id) {
-        diags.error(r.where(), "duplicate resource id '" + id + "' (first declared at " + other.where.str() + ")");
-        dup = true;
-      }
-    }
-    if (dup) continue;
-    if (!r.is_map()) {
-      diags.error(r.where(), "resource '" + id + "' must be a map with at least 'type'");
-      continue;
-    }
-    check_keys(r, {"type", "params", "doc"}, "resource '" + id + "'", diags);
-    ResourceDecl d;
-    d.id = id;
-    d.where = r.where();
-    const Value* type = r.find("type");
-    if (type == nullptr || !type->is_string()) {
-      diags.error(r.where(), "resource '" + id + "' has no 'type'");
-    } else {
-      d.type = type->as_string();
-      d.type_where = type->where();
-    }
-    if (const Value* p = r.find("params")) {
-      if (p->is_map())
-        d.params = *p;
-      else if (!p->is_null())
-        diags.error(p->where(), "params of resource '" + id + "' must be a map");
-    }
-    g.resources.push_back(std::move(d));
-  }
-}
 
 void merge_params(Value& into, const Value& overlay) {
   auto& m = into.mutable_map();
@@ -671,6 +632,46 @@ void load_root(const Value& root, const std::string& file, const std::vector<Ove
 }
 
 }  // namespace
+
+void parse_resources(const Value& v, GraphSpec& g, Diagnostics& diags) {
+  if (!v.is_map()) {
+    if (!v.is_null()) diags.error(v.where(), "resources must be a map of id: {type, params}");
+    return;
+  }
+  for (const auto& [id, r] : v.as_map()) {
+    if (!valid_id(id)) diags.error(r.where(), "invalid resource id '" + id + "'");
+    bool dup = false;
+    for (const ResourceDecl& other : g.resources) {
+      if (other.id == id) {
+        diags.error(r.where(), "duplicate resource id '" + id + "' (first declared at " + other.where.str() + ")");
+        dup = true;
+      }
+    }
+    if (dup) continue;
+    if (!r.is_map()) {
+      diags.error(r.where(), "resource '" + id + "' must be a map with at least 'type'");
+      continue;
+    }
+    check_keys(r, {"type", "params", "doc"}, "resource '" + id + "'", diags);
+    ResourceDecl d;
+    d.id = id;
+    d.where = r.where();
+    const Value* type = r.find("type");
+    if (type == nullptr || !type->is_string()) {
+      diags.error(r.where(), "resource '" + id + "' has no 'type'");
+    } else {
+      d.type = type->as_string();
+      d.type_where = type->where();
+    }
+    if (const Value* p = r.find("params")) {
+      if (p->is_map())
+        d.params = *p;
+      else if (!p->is_null())
+        diags.error(p->where(), "params of resource '" + id + "' must be a map");
+    }
+    g.resources.push_back(std::move(d));
+  }
+}
 
 bool parse_yaml(std::string_view text, const std::string& file, Value& out, Diagnostics& diags) {
   if (text.size() > kMaxFileBytes) {

@@ -21,6 +21,9 @@ struct Override {
 /// exhaust the stack or memory. Returns false with diagnostics on failure.
 PIPEKIT_EXPORT bool parse_yaml(std::string_view text, const std::string& file, Value& out, Diagnostics& diags);
 
+/// Parses a `resources:` map (id: {type, params}) into g.resources.
+void parse_resources(const Value& v, GraphSpec& g, Diagnostics& diags);
+
 /// Loads a pipeline file (and its includes). `diags` gets every problem found.
 PIPEKIT_EXPORT GraphSpec load_graph_file(const std::string& path, const std::vector<Override>& overrides,
                                          Diagnostics& diags);

@@ -289,3 +289,69 @@ TEST(Harness, RunsASinkOnAnEmptyStream) {
 
 }  // namespace
 }  // namespace pipekit::engine::test
+
+namespace {
+// The same definition as the testing plugin's resource (same name, size and alignment), so the test
+// can make one itself and hand it to the node.
+class TestCounter : public pipekit::Resource {
+ public:
+  std::int64_t value = 0;
+};
+}  // namespace
+PIPEKIT_PAYLOAD_TYPE(TestCounter, "test/Counter")
+
+namespace pipekit::engine::test {
+namespace {
+using ::testing::HasSubstr;
+
+TEST(Harness, MakesResourcesFromYaml) {
+  testing::HarnessOptions o{{PIPEKIT_TEST_PLUGIN_DIR "/good"}};
+  o.resources_yaml = "{counter: {type: test_counter, params: {start: 100}}}";
+  testing::NodeHarness h("test_use_counter", "{}", o);
+  for (std::int64_t v : {1, 2}) h.push("in", v, Timestamp(v));
+  ASSERT_TRUE(h.run().is_ok());
+  EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{101, 103}));
+}
+
+TEST(Harness, BindsASlotToAResourceWithAnotherId) {
+  testing::HarnessOptions o{{PIPEKIT_TEST_PLUGIN_DIR "/good"}};
+  o.resources_yaml = "{shared: {type: test_counter, params: {start: 5}}}";
+  testing::NodeHarness h("test_use_counter", "{resources: {counter: shared}}", o);
+  h.push("in", std::int64_t{1}, Timestamp(1));
+  ASSERT_TRUE(h.run().is_ok());
+  EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{6}));
+}
+
+TEST(Harness, HandsTheNodeAResourceTheTestMade) {
+  auto counter = std::make_shared<TestCounter>();
+  counter->value = 40;
+  testing::NodeHarness h("test_use_counter", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
+  h.provide<TestCounter>("counter", counter);
+  h.push("in", std::int64_t{2}, Timestamp(1));
+  ASSERT_TRUE(h.run().is_ok());
+  EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{42}));
+  EXPECT_EQ(counter->value, 41);  // the node changed the test's own object
+}
+
+TEST(Harness, NamesAnUnknownResourceType) {
+  testing::HarnessOptions o{{PIPEKIT_TEST_PLUGIN_DIR "/good"}};
+  o.resources_yaml = "{counter: {type: test_countr}}";
+  try {
+    testing::NodeHarness h("test_use_counter", "{}", o);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown resource type 'test_countr'"));
+    EXPECT_THAT(e.what(), HasSubstr("test_counter"));
+  }
+}
+
+TEST(Harness, ReportsAMissingResource) {
+  testing::NodeHarness h("test_use_counter", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
+  h.push("in", std::int64_t{1}, Timestamp(1));
+  const Status s = h.run();
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_THAT(s.message(), HasSubstr("counter"));
+}
+
+}  // namespace
+}  // namespace pipekit::engine::test

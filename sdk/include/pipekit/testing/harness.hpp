@@ -12,9 +12,12 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "pipekit/export.hpp"
+#include "pipekit/node.hpp"
+#include "pipekit/type.hpp"
 #include "pipekit/packet.hpp"
 #include "pipekit/status.hpp"
 #include "pipekit/time.hpp"
@@ -28,6 +31,11 @@ struct HarnessOptions {
   std::uint64_t max_frames = 0;
   /// Latched inputs, by port name: their pushes are latched edges.
   std::vector<std::string> latched_inputs;
+  /// Resources made from plugins, as a pipeline's `resources:` map, e.g.
+  /// "{world: {type: sim_world, params: {scene: /abs/path/scene.yaml}}}". Each of the node's resource
+  /// slots binds to the resource whose id equals the slot's name (or as the node YAML's `resources:`
+  /// map says).
+  std::string resources_yaml;
 };
 
 class PIPEKIT_EXPORT NodeHarness {
@@ -38,6 +46,14 @@ class PIPEKIT_EXPORT NodeHarness {
   ~NodeHarness();
   NodeHarness(const NodeHarness&) = delete;
   NodeHarness& operator=(const NodeHarness&) = delete;
+
+  /// Hands the node a resource the test made itself (a fake world, to watch what the node does to
+  /// it), under `id`. R is the interface the node's slot declares. Call before run().
+  template <class R>
+  void provide(std::string_view id, std::shared_ptr<R> resource) {
+    static_assert(std::is_base_of_v<Resource, R>);
+    provide_resource(id, type_id<R>(), type_name<R>(), std::move(resource));
+  }
 
   void push(std::string_view input, Packet packet);
   template <class T>
@@ -59,6 +75,8 @@ class PIPEKIT_EXPORT NodeHarness {
 
  private:
   std::uint64_t next_sequence(std::string_view input);
+  void provide_resource(std::string_view id, TypeId interface, std::string_view interface_name,
+                        std::shared_ptr<Resource> resource);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
