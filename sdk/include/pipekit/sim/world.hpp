@@ -78,6 +78,7 @@ struct ObjectState {
   std::vector<Primitive> parts;
   bool attached = false;      ///< held by the gripper, moves with the tool
   bool in_bin = false;        ///< dropped into the bin: out of play
+  bool knocked_over = false;  ///< hit by the gripper and tipped over (an experiment puts it back)
 };
 
 /// A box-shaped fixed item of the cell: the table top, the drop-off bin.
@@ -110,6 +111,12 @@ struct ArmState {
   bool valid = false;
 };
 
+/// The jaws (set by the gripper simulator): the fingers' current opening.
+struct JawState {
+  double opening_m = 0.0;  ///< distance between the fingers' inner faces
+  bool valid = false;
+};
+
 struct WorldSnapshot {
   std::uint64_t version = 0;  ///< grows with every change
   std::string scene_file;     ///< where the scene came from (for messages)
@@ -118,6 +125,7 @@ struct WorldSnapshot {
   std::vector<ObjectState> objects;
   std::optional<Chessboard> chessboard;
   ArmState arm;
+  JawState jaws;
 };
 
 /// What a grasp found.
@@ -133,7 +141,12 @@ class World : public Resource {
   [[nodiscard]] virtual std::shared_ptr<const WorldSnapshot> snapshot() const = 0;
 
   /// The arm moved: attached objects (and an attached chessboard) move with the tool (the flange).
+  /// A robot simulator calls this along the path, not only at its end: an object the fingers or the
+  /// gripper body sweep through is knocked over.
   virtual void set_arm(const ArmState& arm) = 0;
+
+  /// The jaws moved to an opening, without grasping (an open command, a move to an angle).
+  virtual void set_jaws(const JawState& jaws) = 0;
 
   /// The jaws closed, opening at most opening_m between the fingers before closing: attaches the
   /// object whose grasp region contains the tool point and whose grip width fits, if any.
@@ -143,8 +156,14 @@ class World : public Resource {
   /// it (the table, the bin, or the floor, which takes it out of play). Returns its id or -1.
   virtual int release() = 0;
 
-  /// Puts an object at a pose (an experiment resetting a knocked-over object). False if no such id.
+  /// Puts an object at a pose, upright and free (an experiment resetting a knocked-over object).
+  /// False if there is no such id.
   virtual bool place_object(int id, const Pose& X_BO) = 0;
+
+  /// A new random scene: objects placed on the table without overlap, as the world's own parameters
+  /// say (which objects, how many), from this seed; the same seed gives the same scene. False, with
+  /// the reason in `error`, when the objects do not fit.
+  virtual bool scatter(std::uint64_t seed, std::string* error) = 0;
 };
 
 }  // namespace pipekit::sim
