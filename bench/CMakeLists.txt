@@ -13,3 +13,11 @@ find_package(orocos_kdl QUIET)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kinematics/CMakeLists.txt AND TARGET pipekit_epson_kinematics AND orocos_kdl_FOUND)
   add_subdirectory(kinematics)
 endif()
+
+# Plugin benchmarks, one folder each (bench/sim: the simulated camera's render rate; bench/dataset:
+# augmentation), built when the folder exists.
+foreach(sub sim dataset)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
