@@ -2,6 +2,7 @@
 # that the engine and every plugin share one type table. Only symbols marked PIPEKIT_EXPORT are
 # visible; the engine headers are not installed.
 add_library(pipekit SHARED
+  ../sdk/src/data.cpp
   ../sdk/src/node.cpp
   ../sdk/src/params.cpp
   ../sdk/src/types.cpp
@@ -20,6 +21,9 @@ target_include_directories(pipekit
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
 target_compile_features(pipekit PUBLIC cxx_std_20)
+# find_data_file() falls back to the source tree, so that a build finds configs/ without installing.
+set_source_files_properties(../sdk/src/data.cpp PROPERTIES
+  COMPILE_DEFINITIONS "PIPEKIT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 target_link_libraries(pipekit PUBLIC Threads::Threads PRIVATE yaml-cpp fmt::fmt spdlog::spdlog ${CMAKE_DL_LIBS})
 set_target_properties(pipekit PROPERTIES
   VERSION ${PROJECT_VERSION}

@@ -62,7 +62,9 @@ std::string describe_node_type(const NodeType& t) {
   const NodeSpec& s = t.spec;
   std::string o = fmt::format("Node type: {}\n  {}\n", t.name, s.summary);
   if (!s.doc.empty()) o += "\n" + s.doc + "\n";
-  o += fmt::format("Plugin: {}\n\n", t.library ? t.library->name + " (" + t.library->path + ")" : "built in");
+  o += fmt::format("Plugin: {}\n", t.library ? t.library->name + " (" + t.library->path + ")" : "built in");
+  if (!t.spec.device.empty()) o += fmt::format("Needs: {}\n", t.spec.device);
+  o += "\n";
   o += "Inputs:\n";
   if (s.inputs.empty()) o += "  (none: a source)\n";
   for (const PortInfo& p : s.inputs) {
@@ -75,7 +77,9 @@ std::string describe_node_type(const NodeType& t) {
     o += "\n";
     if (!p.doc.empty()) o += "      " + p.doc + "\n";
   }
-  if (s.inputs.size() > 1)
+  std::size_t triggering = 0;
+  for (const PortInfo& p : s.inputs) triggering += p.latched ? 0 : 1;
+  if (triggering > 1)
     o += fmt::format("  (inputs are paired by timestamp, tolerance {} ms)\n", static_cast<double>(s.sync_tolerance.count()) / 1e6);
   o += "Outputs:\n";
   if (s.outputs.empty()) o += "  (none: a sink)\n";

@@ -1,5 +1,6 @@
 #include "pipekit/value.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -56,16 +57,19 @@ void write(std::string& out, const Value& v) {
       } else if (std::isinf(d)) {
         out += d > 0 ? ".inf" : "-.inf";
       } else {
-        char buf[40];
-        std::snprintf(buf, sizeof buf, "%.17g", d);
-        // Shortest text that reads back to the same double.
-        for (int prec = 1; prec <= 17; ++prec) {
-          char b2[40];
-          std::snprintf(b2, sizeof b2, "%.*g", prec, d);
-          if (std::strtod(b2, nullptr) == d) {
-            std::snprintf(buf, sizeof buf, "%s", b2);
-            break;
-          }
+        // Shortest text that reads back to the same double, in plain notation where that is shorter
+        // than scientific (60.0, not 6e+01).
+        char buf[64];
+        auto res = std::to_chars(buf, buf + sizeof buf, d);
+        char sci[64];
+        auto res_sci = std::to_chars(sci, sci + sizeof sci, d, std::chars_format::scientific);
+        char fixed[64];
+        auto res_fixed = std::to_chars(fixed, fixed + sizeof fixed, d, std::chars_format::fixed);
+        *res.ptr = '\0';
+        *res_sci.ptr = '\0';
+        if (res_fixed.ec == std::errc() && res_fixed.ptr - fixed <= res_sci.ptr - sci + 2) {
+          *res_fixed.ptr = '\0';
+          std::snprintf(buf, sizeof buf, "%s", fixed);
         }
         std::string s(buf);
         if (s.find_first_of(".eE") == std::string::npos) s += ".0";

@@ -24,6 +24,8 @@ TEST(Conformance, EveryShippedTypeIsFullyDescribed) {
     for (const ParamInfo& p : t.spec.params) {
       EXPECT_FALSE(p.doc.empty()) << p.name;
       if (p.required) continue;
+      // An empty path means "not set" (the node picks a default); a path given in YAML must not be empty.
+      if (p.type == ParamType::kPath && p.default_value.is_string() && p.default_value.as_string().empty()) continue;
       // The default must pass the type's own validation.
       Value::Map m;
       m.emplace_back(p.name, p.default_value);
@@ -44,7 +46,7 @@ TEST(Conformance, EveryShippedNodeConfiguresStartsAndStopsWithDefaults) {
     SCOPED_TRACE(name);
     const NodeType& t = *r.find_node(name);
     const bool needs_params = std::any_of(t.spec.params.begin(), t.spec.params.end(), [](auto& p) { return p.required; });
-    if (needs_params || !t.spec.resources.empty()) continue;
+    if (needs_params || !t.spec.resources.empty() || !t.spec.device.empty()) continue;
     if (t.spec.inputs.empty()) {
       // A source: two frames through the whole lifecycle.
       pipekit::testing::HarnessOptions o;

@@ -3,6 +3,11 @@
 #include "pipekit/packet.hpp"
 #include "pipekit/types/image.hpp"
 
+#include <cstdlib>
+#include <fstream>
+
+#include "test_util.hpp"
+
 namespace pipekit {
 namespace {
 
@@ -43,3 +48,28 @@ TEST(Types, RefusesOneNameWithTwoLayouts) {
 
 }  // namespace
 }  // namespace pipekit
+
+#include "pipekit/data.hpp"
+
+namespace pipekit::engine::test {
+namespace {
+
+TEST(DataFiles, FindsTheShippedConfigsFromTheBuildTree) {
+  const std::filesystem::path robot = find_data_file("configs/robots/epson_c4_a901s.yaml");
+  ASSERT_FALSE(robot.empty()) << data_dirs_text();
+  EXPECT_TRUE(std::filesystem::exists(robot));
+  EXPECT_TRUE(find_data_file("configs/robots/no_such_robot.yaml").empty());
+}
+
+TEST(DataFiles, SearchesPipekitDataPathFirst) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.path / "configs" / "robots");
+  std::ofstream(dir.path / "configs" / "robots" / "epson_c4_a901s.yaml") << "name: mine\n";
+  ::setenv("PIPEKIT_DATA_PATH", ("/no/such/dir:" + dir.path.string()).c_str(), 1);
+  const std::filesystem::path robot = find_data_file("configs/robots/epson_c4_a901s.yaml");
+  ::unsetenv("PIPEKIT_DATA_PATH");
+  EXPECT_EQ(robot, dir.path / "configs" / "robots" / "epson_c4_a901s.yaml");
+}
+
+}  // namespace
+}  // namespace pipekit::engine::test

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "pipekit/version.hpp"
 #include "test_util.hpp"
 
 extern char** environ;
@@ -112,7 +113,7 @@ TEST(PipeRun, ListPluginsShowsTypesAndRefusedLibraries) {
   const Process bad = pipe_run("--list-plugins", "PIPEKIT_PLUGIN_PATH=" PIPEKIT_TEST_PLUGIN_DIR "/bad_abi");
   EXPECT_EQ(bad.status, 2);
   EXPECT_THAT(bad.output, HasSubstr("refused: cannot load plugin"));
-  EXPECT_THAT(bad.output, HasSubstr("built against pipekit ABI version 42"));
+  EXPECT_THAT(bad.output, HasSubstr("built against pipekit ABI version " + std::to_string(PIPEKIT_ABI_VERSION + 41)));
 }
 
 TEST(PipeRun, MissingPluginPathFolderIsAnError) {

@@ -36,8 +36,9 @@ TEST(Plugins, RefusesLibraryThatIsNotAPlugin) {
 TEST(Plugins, RefusesOtherAbiVersionBeforeCallingIt) {
   // The bad plugin's register_types aborts: reaching it would kill the test.
   EXPECT_THAT(load_dir_errors("bad_abi"),
-              HasSubstr("libpipekit_bad_abi.so': built against pipekit ABI version 42, but this pipe-run has ABI "
-                        "version 1; rebuild the plugin against this SDK"));
+              HasSubstr("libpipekit_bad_abi.so': built against pipekit ABI version " +
+                        std::to_string(PIPEKIT_ABI_VERSION + 41) + ", but this pipe-run has ABI version " +
+                        std::to_string(PIPEKIT_ABI_VERSION) + "; rebuild the plugin against this SDK"));
 }
 
 TEST(Plugins, RefusesLibraryWithMissingSymbol) {
@@ -117,12 +118,15 @@ TEST(LazyPlugins, LoadsOnlyTheLibrariesAGraphNeedsOnceCached) {
   TempDir dir;
   const std::string cache = (dir.path / "cache" / "plugins.tsv").string();
   {
+    PluginRegistry shipped;  // how many libraries the build ships
+    Diagnostics sd;
+    shipped.load_default_paths(sd);
     PluginRegistry first;  // nothing cached yet: everything is loaded, and remembered
     first.use_cache(cache);
     Diagnostics d;
     first.load_default_paths(d);
     first.load_directory(PIPEKIT_TEST_PLUGIN_DIR "/good", {}, d);
-    EXPECT_EQ(first.libraries().size(), 2u);
+    EXPECT_EQ(first.libraries().size(), shipped.libraries().size() + 1);
   }
   ASSERT_TRUE(std::filesystem::exists(cache));
   PluginRegistry r;
@@ -172,12 +176,12 @@ TEST(LazyPlugins, ChangedLibraryIsLoadedAgainAndCorruptCacheIsIgnored) {
 
 TEST(LazyPlugins, CacheLocationFollowsTheEnvironment) {
   setenv("PIPEKIT_CACHE_DIR", "/var/cache/pk", 1);
-  EXPECT_EQ(PluginRegistry::default_cache_file(), "/var/cache/pk/plugins-abi1.tsv");
+  EXPECT_EQ(PluginRegistry::default_cache_file(), "/var/cache/pk/plugins-abi" + std::to_string(PIPEKIT_ABI_VERSION) + ".tsv");
   setenv("PIPEKIT_CACHE_DIR", "off", 1);
   EXPECT_EQ(PluginRegistry::default_cache_file(), "");
   unsetenv("PIPEKIT_CACHE_DIR");
   setenv("XDG_CACHE_HOME", "/xdg", 1);
-  EXPECT_EQ(PluginRegistry::default_cache_file(), "/xdg/pipekit/plugins-abi1.tsv");
+  EXPECT_EQ(PluginRegistry::default_cache_file(), "/xdg/pipekit/plugins-abi" + std::to_string(PIPEKIT_ABI_VERSION) + ".tsv");
 }
 
 }  // namespace

@@ -82,6 +82,10 @@ struct NodeSpec {
   std::vector<ResourceSlotInfo> resources;
   /// Several triggering inputs are paired when their timestamps differ by at most this much.
   Duration sync_tolerance{0};
+  /// Non-empty: configure() needs this hardware ("an OpenNI2 camera", "an Epson controller on the
+  /// network") and fails without it. --describe says so; conformance tests do not expect such a node to
+  /// configure on a machine without the device.
+  std::string device;
 
   template <class P = NoParams>
   static NodeSpec make(std::string summary) {
@@ -128,6 +132,10 @@ struct NodeSpec {
   }
   NodeSpec& sync(Duration tolerance) {
     sync_tolerance = tolerance;
+    return *this;
+  }
+  NodeSpec& needs_device(std::string what) {
+    device = std::move(what);
     return *this;
   }
 };

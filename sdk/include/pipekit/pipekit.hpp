@@ -1,6 +1,7 @@
 #pragma once
 // Everything a plugin author needs.
 
+#include "pipekit/data.hpp"
 #include "pipekit/error.hpp"
 #include "pipekit/node.hpp"
 #include "pipekit/packet.hpp"

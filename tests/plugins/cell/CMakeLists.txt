@@ -1,0 +1,8 @@
+# Tests of the cell plugin, through the SDK harness.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(test_plugin_cell motion_script_test.cpp)
+target_link_libraries(test_plugin_cell PRIVATE GTest::gmock GTest::gtest_main pipekit::pipekit)
+add_dependencies(test_plugin_cell pipekit_cell)
+gtest_discover_tests(test_plugin_cell)
