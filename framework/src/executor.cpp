@@ -181,6 +181,7 @@ struct RtNode final : Context {
   std::vector<Packet> current;
   std::vector<const void*> in_keys, out_keys;
   Duration tolerance{0};
+  bool any_input = false;  // NodeSpec::wake_on_any_input: one packet of any trigger per invocation
 
   // Sources.
   bool wake_set = false;
@@ -199,6 +200,7 @@ struct RtNode final : Context {
     next_wake = t.ns;
   }
   [[nodiscard]] bool stop_requested() const override { return ex->stop_requested.load(std::memory_order_relaxed); }
+  [[nodiscard]] bool deterministic() const override { return ex->options.deterministic; }
   [[nodiscard]] const std::string& node_id() const override { return id; }
   void log(LogLevel level, std::string_view msg) override {
     switch (level) {
@@ -232,11 +234,21 @@ struct RtNode final : Context {
   // --- under m ---
   [[nodiscard]] bool all_triggers_nonempty() const {
     if (triggers.empty()) return false;
+    if (any_input) {
+      for (std::size_t t : triggers)
+        if (!in[t].queue.empty()) return true;
+      return false;
+    }
     for (std::size_t t : triggers)
       if (in[t].queue.empty()) return false;
     return true;
   }
   [[nodiscard]] bool exhausted() const {
+    if (any_input) {  // ends when every trigger has ended
+      for (std::size_t t : triggers)
+        if (!in[t].closed || !in[t].queue.empty()) return false;
+      return true;
+    }
     for (std::size_t t : triggers)
       if (in[t].closed && in[t].queue.empty()) return true;
     return false;
@@ -247,7 +259,19 @@ struct RtNode final : Context {
   bool take_set() {
     if (!all_triggers_nonempty()) return false;
     std::int64_t ts = 0;
-    if (triggers.size() == 1) {
+    if (any_input && triggers.size() > 1) {
+      // The oldest packet of any trigger; ties go to the first declared input.
+      std::size_t pick = triggers.size();
+      for (std::size_t k = 0; k < triggers.size(); ++k) {
+        const InputState& s = in[triggers[k]];
+        if (s.queue.empty()) continue;
+        if (pick == triggers.size() || s.queue.front().timestamp().ns < in[triggers[pick]].queue.front().timestamp().ns)
+          pick = k;
+      }
+      for (std::size_t t : triggers) current[t] = Packet();
+      current[triggers[pick]] = in[triggers[pick]].queue.pop();
+      ts = current[triggers[pick]].timestamp().ns;
+    } else if (triggers.size() == 1) {
       current[triggers[0]] = in[triggers[0]].queue.pop();
       ts = current[triggers[0]].timestamp().ns;
     } else {
@@ -727,8 +751,10 @@ bool Executor::configure(Diagnostics& diags) {
     try {
       r = rr.type->make();
       if (rr.type->library) x.libraries.push_back(rr.type->library);
-      ConfigImpl cfg(rr.decl->id, rr.decl->params, rr.decl->where, {});
-      r->configure(cfg);
+      if (!rr.type->preconfigured) {
+        ConfigImpl cfg(rr.decl->id, rr.decl->params, rr.decl->where, {});
+        r->configure(cfg);
+      }
     } catch (const std::exception& e) {
       report(diags, rr.decl->where, owner, e);
       r.reset();
@@ -746,6 +772,7 @@ bool Executor::configure(Diagnostics& diags) {
     n->on_error = rn.decl->on_error;
     n->tolerance = rn.sync_tolerance;
     const NodeSpec& spec = rn.type->spec;
+    n->any_input = spec.wake_on_any_input;
     n->in.resize(spec.inputs.size());
     n->current.resize(spec.inputs.size());
     for (std::size_t k = 0; k < spec.inputs.size(); ++k) {

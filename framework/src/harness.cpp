@@ -143,6 +143,7 @@ void NodeHarness::provide_resource(std::string_view id, TypeId interface, std::s
   t.spec.interface = interface;
   t.spec.interface_name = std::string(interface_name);
   t.make = [r = std::move(resource)] { return r; };
+  t.preconfigured = true;  // the test made it ready; its configure() would see no parameters
   x.registry.add_builtin_resource(std::move(t));
   ResourceDecl d;
   d.id = std::string(id);
@@ -185,9 +186,12 @@ Status NodeHarness::run() {
   node.sync_tolerance = x.sync_tolerance;
   node.resources = x.resources;
   g.resources = x.resource_decls;
-  // Every declared input gets a feed, empty when nothing was pushed: a sink can be run on an empty
-  // stream, and an unconnected input never hides a configure() error.
-  for (const PortInfo& p : x.node_type->spec.inputs) x.feeds[p.name];
+  // Every required input gets a feed, empty when nothing was pushed: a sink can be run on an empty
+  // stream, and an unconnected input never hides a configure() error. An optional input nothing was
+  // pushed to stays unconnected, as in a pipeline that leaves it out (connected but silent, it would
+  // keep a node that pairs its inputs from ever running).
+  for (const PortInfo& p : x.node_type->spec.inputs)
+    if (!p.optional) x.feeds[p.name];
   for (auto& [port, packets] : x.feeds) {
     const std::string feed_type = "_harness_feed_" + port;
     const std::vector<Packet>* src = &packets;

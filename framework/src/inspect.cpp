@@ -79,7 +79,9 @@ std::string describe_node_type(const NodeType& t) {
   }
   std::size_t triggering = 0;
   for (const PortInfo& p : s.inputs) triggering += p.latched ? 0 : 1;
-  if (triggering > 1)
+  if (triggering > 1 && s.wake_on_any_input)
+    o += "  (each packet of any input wakes the node on its own, in timestamp order)\n";
+  else if (triggering > 1)
     o += fmt::format("  (inputs are paired by timestamp, tolerance {} ms)\n", static_cast<double>(s.sync_tolerance.count()) / 1e6);
   o += "Outputs:\n";
   if (s.outputs.empty()) o += "  (none: a sink)\n";

@@ -50,6 +50,8 @@ struct ResourceType {
   ResourceSpec spec;
   std::function<std::shared_ptr<Resource>()> make;
   std::shared_ptr<PluginLibrary> library;
+  /// make() returns an object that is ready (a resource a test built itself): configure() is not called.
+  bool preconfigured = false;
 };
 
 /// Where node and resource types are looked up.

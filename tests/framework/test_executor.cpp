@@ -296,6 +296,8 @@ namespace {
 class TestCounter : public pipekit::Resource {
  public:
   std::int64_t value = 0;
+  // A provided resource is ready as the test made it: the harness must not configure it.
+  void configure(pipekit::Config&) override { value = -1000; }
 };
 }  // namespace
 PIPEKIT_PAYLOAD_TYPE(TestCounter, "test/Counter")
@@ -351,6 +353,66 @@ TEST(Harness, ReportsAMissingResource) {
   const Status s = h.run();
   ASSERT_FALSE(s.is_ok());
   EXPECT_THAT(s.message(), HasSubstr("counter"));
+}
+
+}  // namespace
+}  // namespace pipekit::engine::test
+
+
+namespace pipekit::engine::test {
+namespace {
+using ::testing::ElementsAre;
+
+TEST(Harness, AWakeOnAnyNodeRunsOncePerPacketOfEitherInputInTimestampOrder) {
+  testing::NodeHarness h("test_merge", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
+  for (std::int64_t t : {0, 20, 30}) h.push("a", t, Timestamp(t));
+  for (std::int64_t t : {10, 20, 40}) h.push("b", t, Timestamp(t));
+  ASSERT_TRUE(h.run().is_ok());
+  // A tie (20) goes to the first declared input.
+  EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{0, -10, 20, -20, 30, -40}));
+}
+
+TEST(Harness, AWakeOnAnyNodeRunsOnOneInputWhileTheOtherIsSilent) {
+  testing::NodeHarness h("test_merge", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
+  for (std::int64_t t : {1, 2, 3}) h.push("a", t, Timestamp(t));
+  ASSERT_TRUE(h.run().is_ok());
+  EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{1, 2, 3}));
+}
+
+TEST(Executor, AWakeOnAnyNodeInAThreadedRunSeesEveryPacket) {
+  for (const char* inline_calls : {"true", "false"}) {
+    SCOPED_TRACE(inline_calls);
+    TempDir dir;
+    const std::string log = (dir.path / "log.txt").string();
+    Ran r = run(std::string("pipekit: 1\nexecutor: {threads: 2, inline: ") + inline_calls + "}\nnodes:\n"
+                "  a: {type: counter_source, params: {count: 500}}\n"
+                "  b: {type: counter_source, params: {count: 300, start: 1000}}\n"
+                "  m: {type: test_merge, inputs: {a: a.out, b: b.out}}\n"
+                "  t: {type: test_total, inputs: {in: m.out}}\n"
+                "  log: {type: test_file_log, params: {file: " + log + "}, inputs: {in: t.total}}\n");
+    EXPECT_EQ(r.result.outcome, RunResult::Outcome::kCompleted);
+    // 0 + ... + 499 - (1000 + ... + 1299)
+    EXPECT_THAT(lines_of(log), ElementsAre("-220100", "stopped"));
+  }
+}
+
+}  // namespace
+}  // namespace pipekit::engine::test
+
+namespace pipekit::engine::test {
+namespace {
+
+TEST(Harness, TellsTheNodeTheRunIsDeterministic) {
+  TempDir dir;
+  const std::string log = (dir.path / "log.txt").string();
+  Ran threaded = run("pipekit: 1\nnodes:\n  src: {type: counter_source, params: {count: 1}}\n"
+                     "  log: {type: test_file_log, params: {file: " + log + ", show_mode: true}, inputs: {in: src.out}}\n");
+  EXPECT_THAT(lines_of(log), ElementsAre("0 realtime", "stopped"));
+  RunOptions o;
+  o.deterministic = true;
+  Ran det = run("pipekit: 1\nnodes:\n  src: {type: counter_source, params: {count: 1}}\n"
+                "  log: {type: test_file_log, params: {file: " + log + ", show_mode: true}, inputs: {in: src.out}}\n", o);
+  EXPECT_THAT(lines_of(log), ElementsAre("0 deterministic", "stopped"));
 }
 
 }  // namespace

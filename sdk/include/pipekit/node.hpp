@@ -82,6 +82,10 @@ struct NodeSpec {
   std::vector<ResourceSlotInfo> resources;
   /// Several triggering inputs are paired when their timestamps differ by at most this much.
   Duration sync_tolerance{0};
+  /// True: the node runs once per packet of ANY triggering input, in timestamp order, unpaired (the
+  /// other triggering inputs are empty in that invocation: use ctx.has()). A robot driver woken by
+  /// motion targets and by status polls is one. False (the default): inputs are paired.
+  bool wake_on_any_input = false;
   /// Non-empty: configure() needs this hardware ("an OpenNI2 camera", "an Epson controller on the
   /// network") and fails without it. --describe says so; conformance tests do not expect such a node to
   /// configure on a machine without the device.
@@ -132,6 +136,10 @@ struct NodeSpec {
   }
   NodeSpec& sync(Duration tolerance) {
     sync_tolerance = tolerance;
+    return *this;
+  }
+  NodeSpec& wake_on_any() {
+    wake_on_any_input = true;
     return *this;
   }
   NodeSpec& needs_device(std::string what) {
@@ -225,6 +233,9 @@ class PIPEKIT_EXPORT Context {
   [[nodiscard]] virtual Timestamp now() const = 0;
   /// Sources: do not call process() again before `t` (virtual time in a deterministic run).
   virtual void wake_at(Timestamp t) = 0;
+  /// A deterministic run (--deterministic, the test harness): one thread and a virtual clock. A node
+  /// must not sleep to imitate real time (a simulator's motion time); nothing else waits for it.
+  [[nodiscard]] virtual bool deterministic() const = 0;
   /// The run is stopping (Ctrl-C, --duration, an error elsewhere): finish quickly.
   [[nodiscard]] virtual bool stop_requested() const = 0;
   [[nodiscard]] virtual const std::string& node_id() const = 0;

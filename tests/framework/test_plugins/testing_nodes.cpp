@@ -53,6 +53,22 @@ class PairSum final : public Node {
   }
 };
 
+/// Wakes on either input: emits a's values as they are and b's negated, in timestamp order.
+class Merge final : public Node {
+ public:
+  static constexpr auto kA = Input<std::int64_t>{"a", "first stream"};
+  static constexpr auto kB = Input<std::int64_t>{"b", "second stream"}.optional();
+  static constexpr auto kOut = Output<std::int64_t>{"out", "a, or -b"};
+  static NodeSpec spec() {
+    return NodeSpec::make("Merges two streams").input(kA).input(kB).output(kOut).wake_on_any();
+  }
+  Status process(Context& ctx) override {
+    if (ctx.has(kA) == ctx.has(kB)) return Status::error("expected exactly one input per invocation");
+    ctx.emit(kOut, ctx.has(kA) ? ctx.get(kA) : -ctx.get(kB));
+    return Status::ok();
+  }
+};
+
 /// Emits its trigger value plus the latest latched value (or -1 when none has arrived).
 class AddLatched final : public Node {
  public:
@@ -93,8 +109,10 @@ class FileLog final : public Node {
   struct Params {
     Path file;
     std::int64_t sleep_us = 0;
+    bool show_mode = false;
     void visit(ParamVisitor& v) {
       v.field("file", file, "where to write").required();
+      v.field("show_mode", show_mode, "append ' deterministic' or ' realtime' to each line");
       v.field("sleep_us", sleep_us, "pause in each process()").unit("us").min(0);
     }
   };
@@ -108,9 +126,11 @@ class FileLog final : public Node {
   Status process(Context& ctx) override {
     if (p_.sleep_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(p_.sleep_us));
     if (const auto* v = ctx.packet(kIn).try_get<std::int64_t>())
-      out_ << *v << "\n";
+      out_ << *v;
     else
-      out_ << "#" << ctx.packet(kIn).sequence() << "\n";
+      out_ << "#" << ctx.packet(kIn).sequence();
+    if (p_.show_mode) out_ << (ctx.deterministic() ? " deterministic" : " realtime");
+    out_ << "\n";
     out_.flush();
     return Status::ok();
   }
@@ -176,6 +196,7 @@ class UseCounter final : public pipekit::Node {
 PIPEKIT_PLUGIN("testing", "Nodes that exercise the engine") {
   registrar.add_node<FailAt>("test_fail_at");
   registrar.add_node<PairSum>("test_pair_sum");
+  registrar.add_node<Merge>("test_merge");
   registrar.add_node<AddLatched>("test_add_latched");
   registrar.add_node<Total>("test_total");
   registrar.add_node<FileLog>("test_file_log");

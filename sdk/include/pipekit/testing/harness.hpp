@@ -48,13 +48,16 @@ class PIPEKIT_EXPORT NodeHarness {
   NodeHarness& operator=(const NodeHarness&) = delete;
 
   /// Hands the node a resource the test made itself (a fake world, to watch what the node does to
-  /// it), under `id`. R is the interface the node's slot declares. Call before run().
+  /// it), under `id`. R is the interface the node's slot declares. Its configure() is not called: the
+  /// test made it ready. Call before run().
   template <class R>
   void provide(std::string_view id, std::shared_ptr<R> resource) {
     static_assert(std::is_base_of_v<Resource, R>);
     provide_resource(id, type_id<R>(), type_name<R>(), std::move(resource));
   }
 
+  /// Queues a packet for `input`. Required inputs are always connected (to an empty stream when
+  /// nothing is pushed); an optional input is connected only when something is pushed to it.
   void push(std::string_view input, Packet packet);
   template <class T>
   void push(std::string_view input, T value, Timestamp ts) {

@@ -29,6 +29,9 @@ struct Detection {
   std::string label;   ///< the class's name
   float score = 0.0F;  ///< confidence, 0 ... 1
   BoxPx box;           ///< in the image the detector ran on
+  // Training labels (Pascal VOC's flags); a detector leaves them false.
+  bool difficult = false;  ///< hard to see (mostly hidden): not counted against a detector that misses it
+  bool truncated = false;  ///< the object extends beyond the box (the image border cut it)
 };
 
 struct Detections {
