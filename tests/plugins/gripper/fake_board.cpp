@@ -94,6 +94,15 @@ void FakeBoard::write_master(const std::string& bytes) {
 
 void FakeBoard::reply(const std::string& text, bool with_checksum) {
   ++replies_;
+  // What happens after the Nth reply (sent or dropped), once it is out.
+  struct After {
+    FakeBoard& board;
+    ~After() {
+      const FakeBoardOptions& o = board.options_;
+      if (o.silent_after_replies > 0 && board.replies_ >= o.silent_after_replies) board.silent_.store(true);
+      if (o.reboot_after_replies > 0 && board.replies_ == o.reboot_after_replies) board.reboot_.store(true);
+    }
+  } after{*this};
   if (replies_ <= options_.drop_first_replies) return;
   if (options_.drop_every_nth_reply > 0 && replies_ % options_.drop_every_nth_reply == 0) return;
   if (options_.reply_delay.count() > 0) std::this_thread::sleep_for(options_.reply_delay);
@@ -115,6 +124,12 @@ void FakeBoard::handle_line(const std::string& raw) {
   {
     std::lock_guard lock(mutex_);
     received_.push_back(raw);
+  }
+  // Pulled out after the Nth reply: the next command finds the line gone (a hang-up right after a
+  // reply could swallow that reply, which is not what a test of it wants).
+  if (options_.hang_up_after_replies > 0 && replies_ >= options_.hang_up_after_replies) {
+    hang_up_.store(true);
+    return;
   }
   if (silent_.load()) return;
   std::string line = raw;
@@ -187,6 +202,7 @@ void FakeBoard::run() {
   std::string line;
   bool discarding = false;
   Clock::time_point last_byte;
+  std::chrono::milliseconds boot_time = options_.banner_delay;
   while (!stop_.load()) {
     if (hang_up_.load()) {
       ::close(master_);
@@ -196,7 +212,9 @@ void FakeBoard::run() {
     pollfd p{master_, POLLIN, 0};
     ::poll(&p, 1, 2);
     const bool host_open = !(p.revents & POLLHUP);
-    if (host_open && !connected) {  // the port was opened: the board resets
+    if (host_open && (!connected || reboot_.exchange(false))) {  // the port was opened, or a reboot
+      boot_time = connected ? options_.reboot_delay : options_.banner_delay;
+      ++boots_;
       connected = true;
       banner_sent = false;
       opened_at = Clock::now();
@@ -208,7 +226,7 @@ void FakeBoard::run() {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
       continue;
     }
-    if (!banner_sent && Clock::now() - opened_at >= options_.banner_delay) {
+    if (!banner_sent && Clock::now() - opened_at >= boot_time) {
       banner_sent = true;
       if (!options_.boot_noise.empty()) write_master(options_.boot_noise);
       if (options_.send_banner) {

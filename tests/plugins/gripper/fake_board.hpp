@@ -31,6 +31,10 @@ struct FakeBoardOptions {
   std::string garbage_reply;       ///< non-empty: sent instead of every reply
   int force_error = 0;             ///< non-zero: every command is answered "ERR #n <code> forced"
   bool silent = false;             ///< read everything, answer nothing (after the banner)
+  int silent_after_replies = 0;    ///< non-zero: go silent after the Nth reply
+  int reboot_after_replies = 0;    ///< non-zero: reboot after the Nth reply (as a brown-out does)
+  std::chrono::milliseconds reboot_delay{150};  ///< a reboot's boot time: input is lost, then the banner
+  int hang_up_after_replies = 0;   ///< non-zero: hang up when a command follows the Nth reply (cable pulled)
 };
 
 class FakeBoard {
@@ -50,6 +54,8 @@ class FakeBoard {
   [[nodiscard]] std::vector<std::string> received() const;
   /// The angle last moved to, -1 before the first move since boot.
   [[nodiscard]] int angle() const { return angle_.load(); }
+  /// How many times the board has booted: the host opened the port, or a reboot.
+  [[nodiscard]] int boots() const { return boots_.load(); }
 
   void set_silent(bool silent) { silent_.store(silent); }
   /// Sends bytes now, as they are (e.g. a banner mid-session).
@@ -71,7 +77,9 @@ class FakeBoard {
   std::atomic<bool> stop_{false};
   std::atomic<bool> hang_up_{false};
   std::atomic<bool> silent_{false};
+  std::atomic<bool> reboot_{false};  // set by reply(), carried out by run()
   std::atomic<int> angle_{-1};
+  std::atomic<int> boots_{0};
   mutable std::mutex mutex_;
   std::vector<std::string> received_;
   std::vector<std::string> outbox_;  // from send_raw, written by the thread

@@ -129,6 +129,11 @@ bool RcSimulator::motors_on() const {
   return motors_on_;
 }
 
+int RcSimulator::speed_percent() const {
+  std::lock_guard lock(mutex_);
+  return speed_percent_;
+}
+
 bool RcSimulator::logged_in() const {
   std::lock_guard lock(mutex_);
   return logged_in_;
@@ -285,8 +290,14 @@ std::string RcSimulator::respond(const std::string& line) {
   if (is("Execute")) {
     if (moving_) return err(RcCode::kExecuteRunning);
     if (args.size() < 2 || args.front() != '"' || args.back() != '"') return err(RcCode::kBadFormat);
+    const std::string_view statement = std::string_view(args).substr(1, args.size() - 2);
+    if (int percent = 0; parse_speed(statement, percent)) {
+      if (percent < 1 || percent > 100) return err(RcCode::kBadParameter);
+      speed_percent_ = percent;
+      return ok();
+    }
     JointTargetDeg target{};
-    if (!parse_joint_move(std::string_view(args).substr(1, args.size() - 2), target)) return err(RcCode::kBadParameter);
+    if (!parse_joint_move(statement, target)) return err(RcCode::kBadParameter);
     for (std::size_t i = 0; i < target.size(); ++i) {
       if (target[i] < config_.limits.min_deg[i] - kLimitSlackDeg ||
           target[i] > config_.limits.max_deg[i] + kLimitSlackDeg) {
@@ -296,7 +307,8 @@ std::string RcSimulator::respond(const std::string& line) {
     if (!motors_on_ || error_) return err(RcCode::kNotReady);
     double seconds = 0;
     for (std::size_t i = 0; i < target.size(); ++i) {
-      seconds = std::max(seconds, std::abs(target[i] - start_[i]) / (config_.max_speed_deg_s[i] * config_.speed_scale));
+      seconds = std::max(seconds, std::abs(target[i] - start_[i]) /
+                                    (config_.max_speed_deg_s[i] * config_.speed_scale * speed_percent_ / 100.0));
     }
     target_ = target;
     move_begin_ = now;
@@ -312,6 +324,7 @@ std::string RcSimulator::respond(const std::string& line) {
   }
   if (is("SetMotorsOn")) {
     motors_on_ = true;
+    speed_percent_ = 100;
     return ok();
   }
   if (is("SetMotorsOff")) {
@@ -320,6 +333,7 @@ std::string RcSimulator::respond(const std::string& line) {
   }
   error_ = false;  // Reset
   error_code_ = 0;
+  speed_percent_ = 100;
   return ok();
 }
 

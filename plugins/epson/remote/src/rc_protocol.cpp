@@ -263,6 +263,30 @@ bool parse_joint_move(std::string_view statement, JointTargetDeg& target_deg) {
   return true;
 }
 
+RcResult<std::string> format_speed(int speed_percent) {
+  if (speed_percent < 1 || speed_percent > 100) {
+    return RcError{RcErrc::kInvalidArgument,
+                   "speed refused, nothing sent: " + std::to_string(speed_percent) + "% is outside 1 ... 100%"};
+  }
+  return "Speed " + std::to_string(speed_percent);
+}
+
+bool parse_speed(std::string_view statement, int& speed_percent) {
+  auto s = trim(statement);
+  if (s.size() < 6 || !rc_name_equal(s.substr(0, 5), "Speed") || !std::isspace(static_cast<unsigned char>(s[5]))) {
+    return false;
+  }
+  s = trim(s.substr(5));
+  if (s.empty() || s.size() > 3) return false;
+  int value = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') return false;
+    value = value * 10 + (c - '0');
+  }
+  speed_percent = value;
+  return true;
+}
+
 bool rc_name_equal(std::string_view a, std::string_view b) noexcept {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {

@@ -4,9 +4,10 @@
 //
 // It listens on bind_address:port (127.0.0.1 and an ephemeral port by default; port() says which),
 // serves one client at a time on its own thread and speaks the subset RcClient uses: Login, Logout,
-// SetMotorsOn, SetMotorsOff, Reset, GetStatus, Abort and Execute,"Go JA(j1,...,j6)". A move runs over
-// time: all joints start and stop together, the slowest joint at max_speed_deg_s * speed_scale sets the
-// duration, and GetStatus reports Running until it ends. Execute is answered when the move starts.
+// SetMotorsOn, SetMotorsOff, Reset, GetStatus, Abort, Execute,"Go JA(j1,...,j6)" and Execute,"Speed N".
+// A move runs over time: all joints start and stop together, the slowest joint at max_speed_deg_s *
+// speed_scale * N / 100 sets the duration, and GetStatus reports Running until it ends. Execute is
+// answered when the move starts. Speed is 100 until set, and back to 100 at SetMotorsOn and Reset.
 //
 // A second client that connects while one is served is closed at once, without a reply. When a client
 // goes away a running move finishes (as on a controller whose Remote timeout is 0) and the session is
@@ -83,6 +84,8 @@ class RcSimulator {
   /// Every line received, without its CRLF, in order, over all sessions.
   [[nodiscard]] std::vector<std::string> command_log() const;
   void clear_command_log();
+  /// The point-to-point speed last set with "Speed N" [percent].
+  [[nodiscard]] int speed_percent() const;
   /// The simulated joint angles now [deg].
   [[nodiscard]] JointTargetDeg joints() const;
   [[nodiscard]] bool running() const;
@@ -131,6 +134,7 @@ class RcSimulator {
   Clock::time_point move_begin_{};
   Clock::time_point move_end_{};
   bool moving_ = false;
+  int speed_percent_ = 100;
 };
 
 }  // namespace pipekit::epson

@@ -84,6 +84,10 @@ class RcClient {
   /// after timeout (the move is not aborted: call abort()). An Error flag after the move is
   /// kControllerRejected with the status error code.
   [[nodiscard]] RcResult<RcStatus> wait_for_motion(std::chrono::milliseconds timeout);
+  /// Sets the point-to-point speed of the moves that follow: Execute,"Speed N", N in 1 ... 100 percent
+  /// of the maximum (kInvalidArgument, nothing sent, otherwise). A controller puts it back to its default
+  /// on some events (Motor On, Reset), so a caller sets it before every move.
+  [[nodiscard]] RcResult<RcDone> set_speed(int speed_percent);
   /// start_joint_move() then wait_for_motion().
   [[nodiscard]] RcResult<RcStatus> move_joints(const JointTargetDeg& target_deg, const JointLimits& limits,
                                                std::chrono::milliseconds timeout);

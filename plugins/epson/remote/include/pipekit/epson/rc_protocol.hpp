@@ -108,6 +108,13 @@ struct JointLimits {
 /// Parses "Go JA(j1,...,j6)" (case-insensitive keywords, blanks allowed); false when it is not one.
 [[nodiscard]] bool parse_joint_move(std::string_view statement, JointTargetDeg& target_deg);
 
+/// The SPEL+ statement "Speed N" (the point-to-point speed, percent of the maximum, 1 ... 100) for
+/// speed_percent in that range; kInvalidArgument otherwise.
+[[nodiscard]] RcResult<std::string> format_speed(int speed_percent);
+
+/// Parses "Speed N" (case-insensitive, blanks allowed, N an integer); false when it is not one.
+[[nodiscard]] bool parse_speed(std::string_view statement, int& speed_percent);
+
 /// Case-insensitive ASCII comparison of command names.
 [[nodiscard]] bool rc_name_equal(std::string_view a, std::string_view b) noexcept;
 
