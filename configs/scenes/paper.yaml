@@ -1,0 +1,101 @@
+# The grasping cell of Huang et al. (2019) as the simulator sees it: a table with a light-blue cover, the
+# robot bolted to it, the paper's 20 objects in the pick area, a drop-off bin, and the calibration
+# chessboard for the flange. Loaded by pipekit::sim::load_scene (resource `sim_world`); every key is
+# described in docs/sim-world.md.
+#
+# Frames and units: the robot base frame {0} of the paper ("B"), metres, degrees; z up.
+#
+# Table top at z = 0. The paper gives no height for its table, and the robot's base frame origin sits at
+# the base's mounting face (joint 2's axis is d1 = 0.320 m above it); the arm stands on the same table
+# as the objects, so the table top is the plane z = 0 of {0}. This keeps every grasp well inside the
+# arm's reach: a downward tool point 0.03 ... 0.20 m above the table anywhere in the pick area puts the
+# wrist centre (0.276 m above it) 0.44 ... 0.78 m from joint 2's axis, inside the 0.80 m of the upper arm
+# and forearm. It also matches the paper's camera, whose printed translation is 0.32 m above {0}: a camera
+# standing on a low mount on the same table.
+name: paper_cell
+objects: ../objects/paper_objects.yaml
+
+table:
+  top_center_m: [0.55, 0.30, 0.0]   # x -0.15 ... 1.25 m, y -0.50 ... 1.10 m: the robot and the pick area
+  size_m: [1.40, 1.60, 0.04]        # extents; z: the top's thickness
+  height_m: 0.75                    # top above the floor: the floor is at z = -0.75
+  material: {base: [165, 205, 230], ir_reflectivity: 0.85, specularity: 0.05}   # the light-blue cover
+
+# The drop-off bin: beside the robot, outside the pick area (y < 0.15 m), its far corner 0.62 m from the
+# base axis (the arm's comfortable reach is ~0.75 m), 0.15 m deep so a carried object clears its walls
+# with the tool 0.35 m above the table.
+bin:
+  floor_center_m: [0.30, -0.30, 0.005]   # centre of the inner floor (a 5 mm floor plate on the table)
+  size_m: [0.30, 0.24, 0.15]             # outer extents; z: wall height above the floor
+  wall_m: 0.005
+  material: {base: [70, 70, 75], ir_reflectivity: 0.5, specularity: 0.1}
+
+# The calibration target of the paper: 11 x 8 squares of 30 mm (10 x 7 inner corners), fixed on the
+# flange with the gripper removed. X_F_board puts the centre of the inner-corner grid on the flange axis,
+# 12 mm out, printed face along the flange's z. X_B_board is where it is drawn until the arm's pose is
+# known. `present: true` (or the resource parameter chessboard: true) mounts it.
+chessboard:
+  present: false
+  cols: 11
+  rows: 8
+  square_mm: 30
+  margin_mm: 15
+  X_F_board: {xyz_m: [-0.135, -0.090, 0.012], rpy_deg: [0, 0, 0]}
+  X_B_board: {xyz_m: [0.52, 0.36, 0.30], rpy_deg: [0, 0, 0]}
+
+# Where the paper placed its objects: x 0.5 ... 0.8 m, y 0.2 ... 0.7 m, with a margin for the footprints.
+pick_area: {x_m: [0.45, 0.85], y_m: [0.15, 0.75]}
+
+# The paper's four localisation positions (its section 4.1), in order: position 1 ... 4.
+paper_positions:
+  - [0.80, 0.20]
+  - [0.75, 0.35]
+  - [0.50, 0.70]
+  - [0.60, 0.60]
+
+# The six grasp regions of the grasping experiment: the pick area as a 2 x 3 grid, numbered along x
+# first, then along y (region 1 nearest the robot's x axis):
+#   y 0.55 ... 0.75   5 | 6
+#   y 0.35 ... 0.55   3 | 4
+#   y 0.15 ... 0.35   1 | 2
+#                     x 0.45 ... 0.65 | 0.65 ... 0.85
+grasp_regions:
+  - {x_m: [0.45, 0.65], y_m: [0.15, 0.35]}
+  - {x_m: [0.65, 0.85], y_m: [0.15, 0.35]}
+  - {x_m: [0.45, 0.65], y_m: [0.35, 0.55]}
+  - {x_m: [0.65, 0.85], y_m: [0.35, 0.55]}
+  - {x_m: [0.45, 0.65], y_m: [0.55, 0.75]}
+  - {x_m: [0.65, 0.85], y_m: [0.55, 0.75]}
+
+# Random scenes (placement mode random, and World::scatter() for dataset generation): 3 to 10 of the 20
+# objects, each at most once, in the pick area, 20 mm apart.
+scatter:
+  objects: all
+  count: [3, 10]
+  min_gap_m: 0.02
+
+# All 20 objects on a 4 x 5 grid in the pick area (the default scene; experiments override it).
+placement:
+  mode: explicit
+  seed: 1
+  objects:
+    - {object: 1, x_m: 0.50, y_m: 0.20, yaw_deg: 0}
+    - {object: 2, x_m: 0.60, y_m: 0.20, yaw_deg: 0}
+    - {object: 3, x_m: 0.70, y_m: 0.20, yaw_deg: 0}
+    - {object: 4, x_m: 0.80, y_m: 0.20, yaw_deg: 0}
+    - {object: 5, x_m: 0.50, y_m: 0.33, yaw_deg: 0}
+    - {object: 6, x_m: 0.60, y_m: 0.33, yaw_deg: 0}
+    - {object: 7, x_m: 0.70, y_m: 0.33, yaw_deg: 0}
+    - {object: 8, x_m: 0.80, y_m: 0.33, yaw_deg: 0}
+    - {object: 9, x_m: 0.50, y_m: 0.46, yaw_deg: 0}
+    - {object: 10, x_m: 0.60, y_m: 0.46, yaw_deg: 0}
+    - {object: 11, x_m: 0.70, y_m: 0.46, yaw_deg: 0}
+    - {object: 12, x_m: 0.80, y_m: 0.46, yaw_deg: 0}
+    - {object: 13, x_m: 0.50, y_m: 0.59, yaw_deg: 0}
+    - {object: 14, x_m: 0.60, y_m: 0.59, yaw_deg: 0}
+    - {object: 15, x_m: 0.70, y_m: 0.59, yaw_deg: 0}
+    - {object: 16, x_m: 0.80, y_m: 0.59, yaw_deg: 0}
+    - {object: 17, x_m: 0.50, y_m: 0.72, yaw_deg: 0}
+    - {object: 18, x_m: 0.60, y_m: 0.72, yaw_deg: 0}
+    - {object: 19, x_m: 0.70, y_m: 0.72, yaw_deg: 0}
+    - {object: 20, x_m: 0.80, y_m: 0.72, yaw_deg: 0}

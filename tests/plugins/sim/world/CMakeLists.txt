@@ -1,0 +1,16 @@
+# Tests of the simulated world (plugins/sim/world): the scene and catalogue loaders against
+# configs/scenes/paper.yaml and small scenes written by the tests, every placement mode, grasping,
+# knocking over, releasing, scatter, the bad-input messages, and a thread-safety smoke test.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(test_sim_world
+  scene_test.cpp
+  placement_test.cpp
+  world_test.cpp
+  collision_test.cpp)
+target_link_libraries(test_sim_world PRIVATE GTest::gtest_main pipekit_sim_world Threads::Threads)
+target_compile_definitions(test_sim_world PRIVATE PIPEKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# collision_test checks the library's internal contact test directly.
+target_include_directories(test_sim_world PRIVATE ${PROJECT_SOURCE_DIR}/plugins/sim/world/src)
+gtest_discover_tests(test_sim_world PROPERTIES TIMEOUT 60)
