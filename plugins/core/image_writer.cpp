@@ -301,6 +301,7 @@ void ImageWriter::configure(Config& cfg) {
 
 Status ImageWriter::process(Context& ctx) {
   const Packet& packet = ctx.packet(kImage);
+  if (packet.sequence() % static_cast<std::uint64_t>(params_.every) != 0) return Status::ok();
   const Image& image = packet.get<Image>();
   const std::filesystem::path file = file_for(packet.sequence());
   const auto fail = [&](const std::string& why) {

@@ -26,6 +26,7 @@ namespace pipekit::core {
 ///   format        string  "png"      png | jpg
 ///   prefix        string  "frame_"   start of every file name
 ///   jpeg_quality  int     95         jpg only, 0..100
+///   every         int     1          write every Nth image (by sequence number: 0, N, 2N ...)
 /// Example:
 ///   writer:
 ///     type: image_writer
@@ -38,11 +39,13 @@ class ImageWriter final : public Node {
     std::string format = "png";
     std::string prefix = "frame_";
     int jpeg_quality = 95;
+    std::int64_t every = 1;
     void visit(ParamVisitor& v) {
       v.field("folder", folder, "folder to write the files to; created if missing").required();
       v.field("format", format, "file format").choices({"png", "jpg"});
       v.field("prefix", prefix, "start of every file name");
       v.field("jpeg_quality", jpeg_quality, "jpg quality").range(0, 100);
+      v.field("every", every, "write every Nth image (sequence numbers 0, N, 2N ...)").range(1, 1000000);
     }
   };
   static constexpr auto kImage = Input<Image>{"image", "frames to write"};

@@ -147,6 +147,16 @@ TEST_F(ImageWriter, NamesFilesAfterThePacketSequence) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 2);
 }
 
+TEST_F(ImageWriter, EveryNthKeepsOnlyThoseSequenceNumbers) {
+  NodeHarness h("image_writer", yaml("every: 15"));
+  for (std::uint64_t seq = 0; seq < 40; ++seq) h.push("image", Packet::make<Image>(Timestamp(seq), seq, gradient(16, 8)));
+  ASSERT_TRUE(ran_ok(h.run()));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "frame_000000.png"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "frame_000015.png"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "frame_000030.png"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 3);
+}
+
 TEST_F(ImageWriter, PngKeepsEveryPixelOfEveryFormat) {
   for (const PixelFormat f :
        {PixelFormat::kGray8, PixelFormat::kGray16, PixelFormat::kBgr8, PixelFormat::kRgb8, PixelFormat::kBgra8}) {
