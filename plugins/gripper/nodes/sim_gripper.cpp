@@ -150,7 +150,9 @@ std::optional<double> SimGripper::held_width_m() const {
 }
 
 void SimGripper::wait_for_motion(Context& ctx, double from_deg, int to_deg) const {
-  if (params_.time_scale > 0) wait_unless_stopped(ctx, params_.time_scale * setup_->motion_time_s(from_deg, to_deg));
+  // A deterministic run has a virtual clock: nothing waits for a simulated servo.
+  if (params_.time_scale > 0 && !ctx.deterministic())
+    wait_unless_stopped(ctx, params_.time_scale * setup_->motion_time_s(from_deg, to_deg));
 }
 
 void SimGripper::stop() {

@@ -230,12 +230,13 @@ TEST_F(SimGripperTest, UsesTheSameCalibrationParametersAsTheRealGripper) {
   EXPECT_THAT(world_->calls(), ElementsAre("set_jaws 0.0000", "set_jaws 0.0600"));
 }
 
-TEST_F(SimGripperTest, TakesAsLongAsTheServoTimesTheTimeScale) {
+TEST_F(SimGripperTest, NeverWaitsInADeterministicRun) {
+  // The harness runs on a virtual clock: 170 -> 110 deg at 60 deg/s plus 0.5 s settling would take
+  // 150 s at this time scale in a real-time run.
   const auto begin = std::chrono::steady_clock::now();
-  // 170 -> 110 deg: 60 deg at 600 deg/s plus 0.05 s settling, at half the real time.
-  run({move_cmd(1, 110)}, "{time_scale: 0.5, speed_deg_per_s: 600, settle_s: 0.05}");
+  run({move_cmd(1, 110)}, "{time_scale: 100, speed_deg_per_s: 60, settle_s: 0.5}");
   ASSERT_TRUE(status_.is_ok()) << status_.message();
-  EXPECT_GE(std::chrono::steady_clock::now() - begin, std::chrono::milliseconds(75));
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(30));
 }
 
 TEST_F(SimGripperTest, OnStopCanOpenTheJaws) {
