@@ -1,17 +1,26 @@
 #include "pipekit/sim/kinect/sim_kinect.hpp"
 
+#include <filesystem>
 #include <string>
 #include <utility>
+
+#include "pipekit/data.hpp"
 
 namespace pipekit::sim {
 
 void SimKinect::configure(Config& cfg) {
   params_ = cfg.params<Params>();
   world_ = cfg.resource(kWorld);
-  if (params_.camera.value.empty()) cfg.fail("camera", "a camera file is required");
+  std::filesystem::path camera_file = params_.camera.value;
+  if (camera_file.empty()) {
+    camera_file = find_data_file("configs/cameras/kinect_v2_sim.yaml");
+    if (camera_file.empty())
+      cfg.fail("camera", "no camera file given, and the shipped configs/cameras/kinect_v2_sim.yaml is not in " +
+                             data_dirs_text());
+  }
   KinectConfig camera;
   try {
-    camera = load_kinect_config(params_.camera.value);
+    camera = load_kinect_config(camera_file);
   } catch (const CameraConfigError& e) {
     cfg.fail("camera", e.what());
   }

@@ -1,5 +1,7 @@
 #include "pipekit/sim/scene_world.hpp"
 
+#include "pipekit/data.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -83,10 +85,15 @@ std::vector<WorldLoadError> SceneWorld::load(const SceneWorldParams& params) {
       errors.push_back({name, "must be positive, got " + num(value)});
     }
   }
-  if (params.scene.value.empty()) errors.push_back({"scene", "no scene file given"});
+  std::filesystem::path scene_file = params.scene.value;
+  if (scene_file.empty()) {
+    scene_file = find_data_file("configs/scenes/paper.yaml");
+    if (scene_file.empty())
+      errors.push_back({"scene", "no scene file given, and the shipped configs/scenes/paper.yaml is not in " + data_dirs_text()});
+  }
   if (!errors.empty()) return errors;
 
-  SceneLoad loaded = load_scene(params.scene.value, params.objects.value);
+  SceneLoad loaded = load_scene(scene_file, params.objects.value);
   if (!loaded.scene) {
     // Blame `objects` when the problem is in the catalogue it names.
     const bool in_catalogue = !params.objects.value.empty() && !loaded.errors.empty() &&

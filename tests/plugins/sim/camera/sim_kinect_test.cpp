@@ -149,7 +149,8 @@ TEST(SimKinect, BadParametersAreRejectedBeforeAnythingRuns) {
   EXPECT_THAT(configure_error(params("threads: 0")), HasSubstr("threads"));
   EXPECT_THAT(configure_error(params("scatter_every: -1")), HasSubstr("scatter_every"));
   EXPECT_THAT(configure_error(params("exposure: 3")), HasSubstr("exposure"));
-  EXPECT_THAT(configure_error("{fps: 30}"), HasSubstr("camera"));
+  EXPECT_THAT(configure_error("{fps: 30, camera: \"\"}"), HasSubstr("camera"));  // a path given must not be empty
+  EXPECT_EQ(configure_error("{frames: 1}"), "(ran)");  // no camera file: the shipped one
 }
 
 }  // namespace

@@ -54,7 +54,9 @@ struct SceneWorldParams {
   double palm_height_m = GripperGeometry{}.palm_height_m;
 
   void visit(ParamVisitor& v) {
-    v.field("scene", scene, "scene file (configs/scenes/*.yaml), relative to the pipeline file").required();
+    v.field("scene", scene,
+            "scene file (configs/scenes/*.yaml), relative to the pipeline file; not set: the shipped "
+            "configs/scenes/paper.yaml");
     v.field("objects", objects, "object catalogue replacing the scene's `objects:`; empty = the scene's");
     v.field("placement", placement,
             "initial placement: scene (as the file says), none (empty table), paper_position (`object` at "

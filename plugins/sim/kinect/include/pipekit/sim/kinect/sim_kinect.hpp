@@ -61,7 +61,9 @@ class SimKinect final : public Node {
     double color_noise_sigma = -1.0;
     double blur_sigma_px = -1.0;
     void visit(ParamVisitor& v) {
-      v.field("camera", camera, "camera file: intrinsics, X_CD, X_BC, noise and colour models").required();
+      v.field("camera", camera,
+              "camera file: intrinsics, X_CD, X_BC, noise and colour models; not set: the shipped "
+              "configs/cameras/kinect_v2_sim.yaml");
       v.field("fps", fps, "frame rate on the run's clock").unit("Hz").range(0.1, 1000);
       v.field("frames", frames, "frames to emit; 0 = until the run stops").min(0);
       v.field("seed", seed, "seed of every random draw: the same seed gives the same frames").min(0);
