@@ -5,7 +5,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sdk/CMakeLists.txt)
   add_subdirectory(sdk)
 endif()
 # Each plugin's tests, in tests/plugins/<name>.
-foreach(plugin core epson gripper sim rgbd dataset cell depth)
+foreach(plugin core epson gripper sim rgbd dataset cell depth localiser)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/${plugin}/CMakeLists.txt)
     add_subdirectory(plugins/${plugin})
   endif()
