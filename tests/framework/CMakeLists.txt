@@ -8,6 +8,7 @@ add_executable(test_framework
   test_plugins.cpp
   test_validation.cpp)
 target_link_libraries(test_framework PRIVATE pipekit pipekit_engine_headers GTest::gtest_main GTest::gmock)
+target_include_directories(test_framework PRIVATE test_plugins)
 target_compile_definitions(test_framework PRIVATE
   PIPEKIT_PIPE_RUN="$<TARGET_FILE:pipe-run>"
   PIPEKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -6,6 +6,7 @@
 
 #include "pipekit/testing/harness.hpp"
 #include "pipekit/types/image.hpp"
+#include "test_counter.hpp"
 #include "test_util.hpp"
 
 namespace pipekit::engine::test {
@@ -291,16 +292,13 @@ TEST(Harness, RunsASinkOnAnEmptyStream) {
 }  // namespace pipekit::engine::test
 
 namespace {
-// The same definition as the testing plugin's resource (same name, size and alignment), so the test
-// can make one itself and hand it to the node.
-class TestCounter : public pipekit::Resource {
+// The testing plugin's own resource type, so that the node's cast to it is valid; configure() is
+// overridden to show that the harness does not configure a provided resource.
+class TestCounter final : public pipekit_test::Counter {
  public:
-  std::int64_t value = 0;
-  // A provided resource is ready as the test made it: the harness must not configure it.
   void configure(pipekit::Config&) override { value = -1000; }
 };
 }  // namespace
-PIPEKIT_PAYLOAD_TYPE(TestCounter, "test/Counter")
 
 namespace pipekit::engine::test {
 namespace {
@@ -328,7 +326,7 @@ TEST(Harness, HandsTheNodeAResourceTheTestMade) {
   auto counter = std::make_shared<TestCounter>();
   counter->value = 40;
   testing::NodeHarness h("test_use_counter", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
-  h.provide<TestCounter>("counter", counter);
+  h.provide<pipekit_test::Counter>("counter", counter);
   h.push("in", std::int64_t{2}, Timestamp(1));
   ASSERT_TRUE(h.run().is_ok());
   EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{42}));

@@ -6,6 +6,7 @@
 
 #include "pipekit/pipekit.hpp"
 #include "pipekit/types/image.hpp"
+#include "test_counter.hpp"
 
 namespace {
 
@@ -156,21 +157,9 @@ class AddressOf final : public Node {
   }
 };
 
-/// A resource: a shared counter handed to nodes that name it.
-class Counter : public Resource {
- public:
-  struct Params {
-    std::int64_t start = 0;
-    void visit(ParamVisitor& v) { v.field("start", start, "initial value"); }
-  };
-  static ResourceSpec spec() { return ResourceSpec::make<Params>("A shared counter"); }
-  void configure(Config& cfg) override { value = cfg.params<Params>().start; }
-  std::int64_t value = 0;
-};
+using pipekit_test::Counter;
 
 }  // namespace
-
-PIPEKIT_PAYLOAD_TYPE(Counter, "test/Counter")
 
 namespace {
 /// Adds the shared counter's value to each input and increments the counter.

@@ -9,7 +9,6 @@ add_executable(test_plugin_rgbd
   recorder_test.cpp
   replay_test.cpp
   pipeline_test.cpp
-  openni2_test.cpp
   camera_common_test.cpp)
 target_link_libraries(test_plugin_rgbd PRIVATE
   GTest::gtest_main
@@ -34,3 +33,19 @@ target_compile_definitions(test_plugin_rgbd PRIVATE PIPEKIT_PIPE_RUN="$<TARGET_F
 add_dependencies(test_plugin_rgbd pipekit_rgbd pipekit_core pipe-run)
 gtest_discover_tests(test_plugin_rgbd DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "PIPEKIT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
+
+# The OpenNI2 node apart: OpenNI2 unloads its driver modules at shutdown without freeing what they
+# allocated, which LeakSanitizer reports against code that is no longer mapped (not ours). Leak checking
+# is off for this binary only; address and undefined-behaviour checks stay on.
+add_executable(test_openni2_camera openni2_test.cpp)
+target_link_libraries(test_openni2_camera PRIVATE GTest::gtest_main GTest::gmock pipekit::pipekit yaml-cpp opencv_core
+  opencv_imgcodecs)
+target_sources(test_openni2_camera PRIVATE ${PROJECT_SOURCE_DIR}/plugins/rgbd/camera_common.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/rgbd/recording.cpp)
+target_include_directories(test_openni2_camera PRIVATE ${PROJECT_SOURCE_DIR}/plugins/rgbd)
+if(rgbd_definitions)
+  target_compile_definitions(test_openni2_camera PRIVATE ${rgbd_definitions})
+endif()
+add_dependencies(test_openni2_camera pipekit_rgbd)
+gtest_discover_tests(test_openni2_camera DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "PIPEKIT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache;ASAN_OPTIONS=detect_leaks=0")

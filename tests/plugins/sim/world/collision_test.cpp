@@ -74,7 +74,7 @@ TEST(Collision, BoxAndFrustumAgreeWithDenseSamples) {
   std::uniform_real_distribution<double> size(0.005, 0.1);
   std::uniform_real_distribution<double> radius(0.0, 0.05);
   int decided = 0;
-  for (int i = 0; i < 600; ++i) {
+  for (int i = 0; i < 200; ++i) {  // 200 random pairs, 2.2 million point tests (600 took a minute in the sanitizer build)
     const Convex box = box_shape(random_pose(rng, 0.08), Vector3d(size(rng), size(rng), size(rng)));
     Convex f;
     f.kind = Convex::Kind::kFrustum;
@@ -106,7 +106,7 @@ TEST(Collision, BoxAndFrustumAgreeWithDenseSamples) {
       ++decided;
     }
   }
-  EXPECT_GT(decided, 450);
+  EXPECT_GT(decided, 150);
 }
 
 TEST(Collision, SweptBoxHitsWhatItPassesThrough) {
