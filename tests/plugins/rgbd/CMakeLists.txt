@@ -34,9 +34,8 @@ add_dependencies(test_plugin_rgbd pipekit_rgbd pipekit_core pipe-run)
 gtest_discover_tests(test_plugin_rgbd DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "PIPEKIT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
 
-# The OpenNI2 node apart: OpenNI2 unloads its driver modules at shutdown without freeing what they
-# allocated, which LeakSanitizer reports against code that is no longer mapped (not ours). Leak checking
-# is off for this binary only; address and undefined-behaviour checks stay on.
+# The OpenNI2 node apart: OpenNI2's drivers leak at shutdown, so its binary runs without leak checks
+# (see openni2_test.cpp); every other test keeps them.
 add_executable(test_openni2_camera openni2_test.cpp)
 target_link_libraries(test_openni2_camera PRIVATE GTest::gtest_main GTest::gmock pipekit::pipekit yaml-cpp opencv_core
   opencv_imgcodecs)
@@ -48,4 +47,4 @@ if(rgbd_definitions)
 endif()
 add_dependencies(test_openni2_camera pipekit_rgbd)
 gtest_discover_tests(test_openni2_camera DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "PIPEKIT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache;ASAN_OPTIONS=detect_leaks=0")
+  PROPERTIES ENVIRONMENT "PIPEKIT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
