@@ -11,7 +11,8 @@ add_executable(test_epson_kinematics
   inverse_kinematics_test.cpp
   round_trip_test.cpp
   robot_model_test.cpp
-  allocation_test.cpp)
+  allocation_test.cpp
+  allocation_counter.cpp)
 target_include_directories(test_epson_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(test_epson_kinematics PRIVATE
   GTest::gtest_main

@@ -1,29 +1,12 @@
-// The solve must not allocate: this test binary replaces the global operator new and counts the calls
-// made while the counter is armed.
+// The solve must not allocate: this test binary links allocation_counter.cpp, which replaces the
+// global operator new and counts the calls made while a counter is armed.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <memory>
 #include <random>
 
+#include "allocation_counter.hpp"
 #include "test_support.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pipekit::epson::test {
 namespace {
@@ -38,16 +21,14 @@ TEST(RealTime, ForwardAndInverseAllocateNothing) {
   far.translation() = Eigen::Vector3d(3.0, 0.0, 0.0);
   auto sol = std::make_unique<IkSolutions>();
 
-  g_allocations = 0;
-  g_counting = true;
+  pipekit::test::AllocationCounter allocations;
   int ok = 0;
   for (const Joints& phi : samples) {
     const Eigen::Isometry3d X = kin.forward(phi);
     ok += kin.inverse(X, phi, *sol) == IkStatus::kOk ? 1 : 0;
     ok += kin.inverse(far, phi, *sol) == IkStatus::kOutOfReach ? 1 : 0;
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocations.stop(), 0);
   EXPECT_EQ(ok, 4000);
 }
 

@@ -1,31 +1,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "pipekit/robot/motion_safety.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pipekit::robot::test {
 namespace {
@@ -301,8 +283,7 @@ TEST(RealTime, CheckMotionAllocatesNothing) {
   const std::vector<double> s_from{-kPi / 6}, s_to{-5 * kPi / 6};
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(0.5, 0.5, 0.5);
-  g_allocations = 0;
-  g_counting = true;
+  pipekit::test::AllocationCounter allocations;
   int refused = 0;
   for (int n = 0; n < 100; ++n) {
     refused += c.check_motion(from, ok, 0.5, &X).ok ? 0 : 1;
@@ -310,8 +291,7 @@ TEST(RealTime, CheckMotionAllocatesNothing) {
     refused += c.check_motion(from, far, 0.5, nullptr).ok ? 1 : 0;
     refused += s.check_motion(s_from, s_to, 0.5, nullptr).ok ? 1 : 0;
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocations.stop(), 0);
   EXPECT_EQ(refused, 0);
   static_assert(noexcept(c.check_motion(from, ok, 0.5, nullptr)));
   static_assert(noexcept(c.check_pose(ok)));
