@@ -15,6 +15,7 @@ target_link_libraries(test_plugin_core PRIVATE
   pipekit::pipekit
   opencv_core
   opencv_imgcodecs)
+target_include_directories(test_plugin_core PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 # The tests dlopen the plugin; build it first.
 add_dependencies(test_plugin_core pipekit_core)
 gtest_discover_tests(test_plugin_core)

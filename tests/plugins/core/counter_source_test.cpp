@@ -9,6 +9,7 @@
 #include "pipekit/testing/harness.hpp"
 
 namespace pipekit::core::test {
+using namespace pipekit::test_support;
 namespace {
 
 using testing::HarnessOptions;

@@ -27,6 +27,7 @@
 #include "pipekit/types/image.hpp"
 
 namespace pipekit::core::test {
+using namespace pipekit::test_support;
 namespace {
 
 namespace fs = std::filesystem;

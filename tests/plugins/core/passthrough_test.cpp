@@ -9,6 +9,7 @@
 #include "pipekit/types/image.hpp"
 
 namespace pipekit::core::test {
+using namespace pipekit::test_support;
 namespace {
 
 using testing::NodeHarness;

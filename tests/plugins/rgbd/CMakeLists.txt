@@ -21,7 +21,7 @@ target_link_libraries(test_plugin_rgbd PRIVATE
 target_sources(test_plugin_rgbd PRIVATE
   ${PROJECT_SOURCE_DIR}/plugins/rgbd/recording.cpp
   ${PROJECT_SOURCE_DIR}/plugins/rgbd/camera_common.cpp)
-target_include_directories(test_plugin_rgbd PRIVATE ${PROJECT_SOURCE_DIR}/plugins/rgbd)
+target_include_directories(test_plugin_rgbd PRIVATE ${PROJECT_SOURCE_DIR}/plugins/rgbd ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(test_plugin_rgbd PRIVATE yaml-cpp)
 if(TARGET pipekit_rgbd)
   get_target_property(rgbd_definitions pipekit_rgbd COMPILE_DEFINITIONS)
@@ -41,7 +41,7 @@ target_link_libraries(test_openni2_camera PRIVATE GTest::gtest_main GTest::gmock
   opencv_imgcodecs)
 target_sources(test_openni2_camera PRIVATE ${PROJECT_SOURCE_DIR}/plugins/rgbd/camera_common.cpp
   ${PROJECT_SOURCE_DIR}/plugins/rgbd/recording.cpp)
-target_include_directories(test_openni2_camera PRIVATE ${PROJECT_SOURCE_DIR}/plugins/rgbd)
+target_include_directories(test_openni2_camera PRIVATE ${PROJECT_SOURCE_DIR}/plugins/rgbd ${PROJECT_SOURCE_DIR}/tests/support)
 if(rgbd_definitions)
   target_compile_definitions(test_openni2_camera PRIVATE ${rgbd_definitions})
 endif()

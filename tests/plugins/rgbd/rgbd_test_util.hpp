@@ -21,15 +21,12 @@
 #include "pipekit/types/camera.hpp"
 #include "pipekit/types/image.hpp"
 #include "pipekit/types/vision.hpp"
+#include "harness_util.hpp"
 
 namespace pipekit::rgbd::test {
+using namespace pipekit::test_support;
 
 namespace fs = std::filesystem;
-
-inline ::testing::AssertionResult ran_ok(const Status& s) {
-  if (s.is_ok()) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << (s.is_error() ? "error: " : "end of stream: ") << s.message();
-}
 
 /// A folder under the system's temporary folder, removed at the end of the test.
 struct TempDir {
@@ -203,25 +200,6 @@ inline void make_recording(const fs::path& folder, const std::vector<std::int64_
   }
   ASSERT_TRUE(ran_ok(h.run()));
   if (!with_truth) fs::remove(folder / "ground_truth.jsonl");
-}
-
-/// Why a source cannot be set up: the error of a one-frame run ("" if it ran).
-inline std::string configure_error(std::string_view type, std::string_view node_yaml) {
-  try {
-    testing::HarnessOptions options;
-    options.max_frames = 1;
-    testing::NodeHarness h(type, node_yaml, options);
-    const Status s = h.run();
-    return s.is_error() ? s.message() : std::string();
-  } catch (const Error& e) {
-    return e.what();
-  }
-}
-
-inline std::vector<std::int64_t> timestamps_ns(const std::vector<Packet>& packets) {
-  std::vector<std::int64_t> ts;
-  for (const Packet& p : packets) ts.push_back(p.timestamp().ns);
-  return ts;
 }
 
 }  // namespace pipekit::rgbd::test

@@ -1,5 +1,5 @@
 #pragma once
-// Small helpers shared by the core plugin's tests.
+// Small helpers for tests that run nodes through the SDK harness (the core and rgbd plugins' tests).
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "pipekit/status.hpp"
 #include "pipekit/testing/harness.hpp"
 
-namespace pipekit::core::test {
+namespace pipekit::test_support {
 
 /// ASSERT_TRUE(ran_ok(h.run())) prints what the run reported when it did not succeed.
 inline ::testing::AssertionResult ran_ok(const Status& s) {
@@ -44,4 +44,4 @@ inline std::vector<std::int64_t> timestamps_ns(const std::vector<Packet>& packet
   return ts;
 }
 
-}  // namespace pipekit::core::test
+}  // namespace pipekit::test_support
