@@ -16,7 +16,7 @@ endif()
 
 # Plugin benchmarks, one folder each (bench/sim: the simulated camera's render rate; bench/dataset:
 # augmentation), built when the folder exists.
-foreach(sub sim dataset depth)
+foreach(sub sim dataset depth ssd_detector dds experiments)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

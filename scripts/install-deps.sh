@@ -13,6 +13,8 @@ packages=(
   libopencv-dev
   libeigen3-dev liborocos-kdl-dev
   libopenni2-dev libtinyxml2-dev
+  libpcl-dev cyclonedds-dev cyclonedds-tools
+  opencv-doc python3-torch python3-opencv
 )
 for arg in "$@"; do
   case "$arg" in

@@ -5,7 +5,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sdk/CMakeLists.txt)
   add_subdirectory(sdk)
 endif()
 # Each plugin's tests, in tests/plugins/<name>.
-foreach(plugin core epson gripper sim rgbd dataset cell depth localiser)
+foreach(plugin core epson gripper sim rgbd dataset cell depth localiser calibration ssd_detector experiments viewer dds)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/${plugin}/CMakeLists.txt)
     add_subdirectory(plugins/${plugin})
   endif()
@@ -13,4 +13,8 @@ endforeach()
 # End-to-end runs of the shipped pipelines.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pipelines/CMakeLists.txt)
   add_subdirectory(pipelines)
+endif()
+# The offline tools (training, evaluation), exercised in small versions.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
+  add_subdirectory(tools)
 endif()

@@ -1,63 +1,15 @@
 // The shipped pipelines as an operator runs them: pipe-run on the files in pipelines/, with --set
 // for the output folders and shorter runs.
-#include <gmock/gmock.h>
-#include <sys/wait.h>
-
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <string>
+#include "pipeline_fixture.hpp"
 
 namespace pipekit::pipelines::test {
 namespace {
 
-namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-struct Process {
-  int status = -1;
-  std::string output;
-};
-
-/// A folder of its own for each test, removed at the end; also the plugin cache's folder.
-class Pipelines : public ::testing::Test {
- protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/pipekit-pipelines-XXXXXX";
-    dir_ = ::mkdtemp(tmpl);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  Process pipe_run(const std::string& args) const {
-    Process p;
-    const std::string cmd = "PIPEKIT_CACHE_DIR=" + (dir_ / "cache").string() + " " PIPEKIT_PIPE_RUN " " + args + " 2>&1";
-    FILE* f = ::popen(cmd.c_str(), "r");
-    if (f == nullptr) return p;
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) p.output.append(buf, n);
-    const int st = ::pclose(f);
-    p.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    return p;
-  }
-  static std::string pipeline(const std::string& name) { return std::string(PIPEKIT_PIPELINE_DIR) + "/" + name; }
-  static std::size_t count_files(const fs::path& dir) {
-    std::size_t n = 0;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir, ec)) n += e.is_regular_file() ? 1 : 0;
-    return n;
-  }
-
-  fs::path dir_;
-};
 
 TEST_F(Pipelines, EveryShippedPipelineValidates) {
   std::size_t checked = 0;
-  for (const auto& e : fs::directory_iterator(PIPEKIT_PIPELINE_DIR)) {
+  for (const auto& e : fs::recursive_directory_iterator(PIPEKIT_PIPELINE_DIR)) {
     if (e.path().extension() != ".yaml") continue;
     SCOPED_TRACE(e.path().string());
     const Process p = pipe_run("--validate " + e.path().string());
