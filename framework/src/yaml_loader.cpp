@@ -238,7 +238,7 @@ bool valid_id(const std::string& s) {
 }
 
 std::string base_dir(const std::string& file) {
-  if (file.empty() || file.front() == '<') return fs::current_path().string();
+  if (file.empty() || file.front() == '<' || file.rfind("--", 0) == 0) return fs::current_path().string();
   return fs::absolute(fs::path(file)).parent_path().string();
 }
 

@@ -77,7 +77,10 @@ class Describer final : public ParamVisitor {
 };
 
 std::filesystem::path base_dir_of(const Value& v) {
-  if (v.where().file.empty() || v.where().file.front() == '<') return std::filesystem::current_path();
+  // Values from no file ("<inline>") or from the command line ("--set 'a.b=c'") are relative to the
+  // working directory, as the operator who typed them means.
+  const std::string& f = v.where().file;
+  if (f.empty() || f.front() == '<' || f.rfind("--", 0) == 0) return std::filesystem::current_path();
   return std::filesystem::absolute(std::filesystem::path(v.where().file)).parent_path();
 }
 

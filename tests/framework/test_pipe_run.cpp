@@ -86,6 +86,21 @@ TEST(PipeRun, SetOverridesAParameter) {
                                     "below its minimum 0"));
 }
 
+TEST(PipeRun, SetPathsAreRelativeToTheWorkingDirectory) {
+  // A path typed on the command line means what it means in the operator's shell, not relative to
+  // the pipeline file (nor to a folder named after the --set text).
+  TempDir d;
+  const std::string f = d.write("pipes/frames.yaml",
+                                "pipekit: 1\nnodes:\n  src: {type: image_source, params: {count: 2, width: 8, height: 8}}\n"
+                                "  w: {type: image_writer, params: {folder: in_file_dir}, inputs: {image: src.image}}\n");
+  std::filesystem::create_directories(d.path / "cwd");
+  const Process p = pipe_run(f + " --set w.folder=out/frames", "cd " + (d.path / "cwd").string() + " &&");
+  ASSERT_EQ(p.status, 0) << p.output;
+  EXPECT_TRUE(std::filesystem::is_directory(d.path / "cwd" / "out" / "frames"));
+  EXPECT_FALSE(std::filesystem::exists(d.path / "pipes" / "in_file_dir"));
+  EXPECT_FALSE(std::filesystem::exists(d.path / "pipes" / "out"));
+}
+
 TEST(PipeRun, GraphPrintsDot) {
   TempDir d;
   const Process p = pipe_run("--graph " + d.write("chain.yaml", kChain));
