@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,32 +33,30 @@ void CenterDepthSampler::configure(Config& cfg) {
   if (params_.max_depth_mm <= params_.min_depth_mm) cfg.fail("max_depth_mm", "must be above min_depth_mm");
 }
 
-Status CenterDepthSampler::process(Context& ctx) {
-  const Detections& dets = ctx.get(kDetections);
-  const Image& depth = ctx.get(kDepth);
-  const RgbdCameraInfo& info = ctx.get(kInfo);
+ObjectSamples sample_box_centres(const Detections& dets, const Image& depth, const RgbdCameraInfo& info,
+                                 const CenterDepthSampler::Params& params) {
   const CameraInfo& cam = info.color;
   if (depth.format != PixelFormat::kGray16)
-    return Status::error(std::string("depth must be gray16, got ") + pixel_format_name(depth.format));
+    throw std::invalid_argument(std::string("depth must be gray16, got ") + pixel_format_name(depth.format));
   if (depth.width != cam.width || depth.height != cam.height)
-    return Status::error("depth is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
+    throw std::invalid_argument("depth is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
                          ", but the colour camera is " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
                          ": register it to the colour camera first (depth_to_color)");
-  if (!(cam.fx > 0) || !(cam.fy > 0)) return Status::error("the colour camera's fx and fy must be positive");
-  if (!(info.depth_unit_m > 0)) return Status::error("the depth unit must be positive");
+  if (!(cam.fx > 0) || !(cam.fy > 0)) throw std::invalid_argument("the colour camera's fx and fy must be positive");
+  if (!(info.depth_unit_m > 0)) throw std::invalid_argument("the depth unit must be positive");
   if (dets.image_width != 0 && (dets.image_width != cam.width || dets.image_height != cam.height))
-    return Status::error("the detections are for a " + std::to_string(dets.image_width) + "x" +
+    throw std::invalid_argument("the detections are for a " + std::to_string(dets.image_width) + "x" +
                          std::to_string(dets.image_height) + " image, the colour camera is " + std::to_string(cam.width) +
                          "x" + std::to_string(cam.height));
 
-  const auto lo = static_cast<std::uint16_t>(std::clamp(params_.min_depth_mm * 1e-3 / info.depth_unit_m, 0.0, 65535.0));
-  const auto hi = static_cast<std::uint16_t>(std::clamp(params_.max_depth_mm * 1e-3 / info.depth_unit_m, 0.0, 65535.0));
-  const int half = static_cast<int>(params_.window_px / 2);
+  const auto lo = static_cast<std::uint16_t>(std::clamp(params.min_depth_mm * 1e-3 / info.depth_unit_m, 0.0, 65535.0));
+  const auto hi = static_cast<std::uint16_t>(std::clamp(params.max_depth_mm * 1e-3 / info.depth_unit_m, 0.0, 65535.0));
+  const int half = static_cast<int>(params.window_px / 2);
   ObjectSamples out;
   out.frame_id = cam.frame_id.empty() ? "color" : cam.frame_id;
   out.items.reserve(dets.items.size());
   std::vector<std::uint16_t> window;
-  window.reserve(static_cast<std::size_t>(params_.window_px * params_.window_px));
+  window.reserve(static_cast<std::size_t>(params.window_px * params.window_px));
   for (const Detection& d : dets.items) {
     ObjectSample s;
     s.detection = d;
@@ -85,7 +84,7 @@ Status CenterDepthSampler::process(Context& ctx) {
     s.points = static_cast<int>(window.size());
     if (window.empty()) {
       s.quality = SampleQuality::kNoDepth;
-      s.reason = "no valid depth in the " + std::to_string(params_.window_px) + " px window at the box centre";
+      s.reason = "no valid depth in the " + std::to_string(params.window_px) + " px window at the box centre";
       out.items.push_back(std::move(s));
       continue;
     }
@@ -100,16 +99,24 @@ Status CenterDepthSampler::process(Context& ctx) {
     double x = 0, y = 0;
     undistort_pixel(cam, u, v, x, y);
     s.p_C = {x * z, y * z, z};
-    if (s.points < params_.min_valid) {
+    if (s.points < params.min_valid) {
       s.quality = SampleQuality::kFewPoints;
       s.reason = std::to_string(s.points) + " valid depth pixels at the box centre, fewer than " +
-                 std::to_string(params_.min_valid);
+                 std::to_string(params.min_valid);
     } else {
       s.quality = SampleQuality::kGood;
     }
     out.items.push_back(std::move(s));
   }
-  ctx.emit(kSamples, std::move(out));
+  return out;
+}
+
+Status CenterDepthSampler::process(Context& ctx) {
+  try {
+    ctx.emit(kSamples, sample_box_centres(ctx.get(kDetections), ctx.get(kDepth), ctx.get(kInfo), params_));
+  } catch (const std::invalid_argument& e) {
+    return Status::error(e.what());
+  }
   return Status::ok();
 }
 

@@ -66,6 +66,11 @@ class CenterDepthSampler final : public Node {
   Params params_;
 };
 
+/// center_depth_sampler's method for one frame (the node's process() without the ports; for
+/// bench/depth): throws std::invalid_argument with the node's error messages.
+ObjectSamples sample_box_centres(const Detections& detections, const Image& registered_depth,
+                                 const RgbdCameraInfo& info, const CenterDepthSampler::Params& params);
+
 /// The normalised, undistorted ray (x/z, y/z) of pixel (u, v) of a Brown-Conrady camera, by fixed-point
 /// iteration of the forward model (converges to ~1e-12 for Kinect-like distortion within the image).
 void undistort_pixel(const CameraInfo& cam, double u, double v, double& x, double& y);

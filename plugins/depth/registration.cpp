@@ -460,4 +460,75 @@ void DepthRegistration::register_depth(const Image& depth, const RegistrationOpt
   for (std::thread& t : workers) t.join();
 }
 
+void DepthRegistration::project(const Image& depth, const RegistrationOptions& options, ProjectedDepth& out, int x0,
+                                int y0, int x1, int y1) const {
+  if (!has_cameras_) throw std::logic_error("DepthRegistration::project before set_cameras");
+  const CameraInfo& dcam = info_.depth;
+  const CameraInfo& ccam = info_.color;
+  const int w = dcam.width;
+  const int h = dcam.height;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  out.width = w;
+  out.height = h;
+  out.x_mm.resize(n);
+  out.y_mm.resize(n);
+  out.z_mm.resize(n);
+  out.u_px.resize(n);
+  out.v_px.resize(n);
+  const float unit_mm = static_cast<float>(info_.depth_unit_m * 1000.0);
+  const float zmin = static_cast<float>(options.min_depth_mm);
+  const float zmax = static_cast<float>(options.max_depth_mm);
+  const float fx = static_cast<float>(ccam.fx), fy = static_cast<float>(ccam.fy);
+  const float cx = static_cast<float>(ccam.cx), cy = static_cast<float>(ccam.cy);
+  const float k1 = static_cast<float>(ccam.distortion[0]), k2 = static_cast<float>(ccam.distortion[1]);
+  const float p1 = static_cast<float>(ccam.distortion[2]), p2 = static_cast<float>(ccam.distortion[3]);
+  const float k3 = static_cast<float>(ccam.distortion[4]);
+  const float r00 = R_[0], r01 = R_[1], r02 = R_[2], r10 = R_[3], r11 = R_[4], r12 = R_[5], r20 = R_[6],
+              r21 = R_[7], r22 = R_[8];
+  const float tx = t_mm_[0], ty = t_mm_[1], tz = t_mm_[2];
+  const float r2max = r2_max_;
+  const float umin = -0.5F, umax = static_cast<float>(ccam.width) - 0.5F;
+  const float vmin = -0.5F, vmax = static_cast<float>(ccam.height) - 0.5F;
+  x0 = std::clamp(x0, 0, w);
+  x1 = std::clamp(x1, x0, w);
+  y0 = std::clamp(y0, 0, h);
+  y1 = std::clamp(y1, y0, h);
+  for (int y = y0; y < y1; ++y) {
+    const auto* src = reinterpret_cast<const std::uint16_t*>(depth.row(y));
+    const std::size_t base = static_cast<std::size_t>(y) * w;
+    const float* rx = ray_x_.data() + base;
+    const float* ry = ray_y_.data() + base;
+    float* xo = out.x_mm.data() + base;
+    float* yo = out.y_mm.data() + base;
+    float* zo = out.z_mm.data() + base;
+    float* uo = out.u_px.data() + base;
+    float* vo = out.v_px.data() + base;
+    for (int x = x0; x < x1; ++x) {  // as in register_depth(): branch-free, vectorised
+      const float dmm = static_cast<float>(src[x]) * unit_mm;
+      const float X = rx[x] * dmm, Y = ry[x] * dmm, Z = dmm;
+      const float xc = r00 * X + r01 * Y + r02 * Z + tx;
+      const float yc = r10 * X + r11 * Y + r12 * Z + ty;
+      const float zc = r20 * X + r21 * Y + r22 * Z + tz;
+      const float iz = 1.0F / std::max(zc, 1e-3F);
+      const float a = xc * iz, b = yc * iz;
+      const float r2 = a * a + b * b;
+      const float radial = 1.0F + r2 * (k1 + r2 * (k2 + r2 * k3));
+      const float ad = a * radial + 2.0F * p1 * a * b + p2 * (r2 + 2.0F * a * a);
+      const float bd = b * radial + p1 * (r2 + 2.0F * b * b) + 2.0F * p2 * a * b;
+      const float u = fx * ad + cx;
+      const float v = fy * bd + cy;
+      const bool valid = static_cast<bool>(static_cast<int>(dmm >= zmin) & static_cast<int>(dmm <= zmax) &
+                                           static_cast<int>(dmm > 0.0F) & static_cast<int>(zc > 1e-3F) &
+                                           static_cast<int>(r2 <= r2max) & static_cast<int>(u >= umin) &
+                                           static_cast<int>(u < umax) & static_cast<int>(v >= vmin) &
+                                           static_cast<int>(v < vmax));
+      xo[x] = xc;
+      yo[x] = yc;
+      zo[x] = valid ? zc : 0.0F;
+      uo[x] = u;
+      vo[x] = v;
+    }
+  }
+}
+
 }  // namespace pipekit::depth

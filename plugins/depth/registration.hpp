@@ -31,6 +31,17 @@ struct RegistrationOptions {
   int threads = 1;  ///< footprint filling in this many bands of colour rows, in parallel (1 ... 8)
 };
 
+/// Every depth pixel of one frame as a point of the colour camera (DepthRegistration::project): per
+/// depth pixel (row-major, the depth camera's size) the point in the colour camera's optical frame
+/// [mm] and where it lands in the colour image [px, pixel centres at integers]; z_mm = 0: no point
+/// (no return, out of range, behind the colour camera or outside its view).
+struct ProjectedDepth {
+  int width = 0;   ///< the depth camera's size [px]
+  int height = 0;
+  std::vector<float> x_mm, y_mm, z_mm;  ///< p_C [mm]
+  std::vector<float> u_px, v_px;        ///< the colour pixel p_C projects to, with the colour distortion
+};
+
 /// The cameras' problem in words ("info.depth.fx is 0: must be > 0"), or empty when usable.
 std::string check_cameras(const RgbdCameraInfo& info);
 /// The depth image's problem against info.depth, or empty when usable.
@@ -51,6 +62,21 @@ class DepthRegistration {
   /// check_depth_image() by the caller) into `out`: gray16, the colour camera's size, zero-filled by
   /// the caller; written: depth along the colour camera's optical axis [mm], 0 = unknown.
   void register_depth(const Image& depth, const RegistrationOptions& options, Image& out);
+
+  /// The first step of register_depth() alone: every depth pixel of `depth` (checked by the caller)
+  /// back-projected, moved into the colour camera's frame and projected into the colour image, without
+  /// drawing anything (`options.fill` and `threads` are not used). For samplers that work on points.
+  /// Only the depth pixels x0 <= x < x1, y0 <= y < y1 are written (clamped to the image; the rest of
+  /// `out` is left as it was): a sampler projects the part of the image its boxes can reach.
+  void project(const Image& depth, const RegistrationOptions& options, ProjectedDepth& out, int x0 = 0, int y0 = 0,
+               int x1 = 1 << 30, int y1 = 1 << 30) const;
+
+  /// The depth camera's centre in the colour camera's frame [mm] (the origin of every depth ray).
+  void depth_origin_mm(float& x, float& y, float& z) const {
+    x = t_mm_[0];
+    y = t_mm_[1];
+    z = t_mm_[2];
+  }
 
  private:
   void build_table();
