@@ -1,0 +1,12 @@
+#include "pipekit/plugin.hpp"
+
+#include "gt_detections.hpp"
+#include "localisation_eval.hpp"
+#include "localisation_protocol.hpp"
+
+PIPEKIT_PLUGIN("experiments", "The paper's experiments: oracle detector, localisation protocol and evaluation") {
+  using namespace pipekit::experiments;
+  registrar.add_node<GtDetections>("gt_detections");
+  registrar.add_node<LocalisationProtocol>("localisation_protocol");
+  registrar.add_node<LocalisationEval>("localisation_eval");
+}
