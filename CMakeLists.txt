@@ -56,3 +56,4 @@ endif()
 
 install(DIRECTORY pipelines/ DESTINATION "${CMAKE_INSTALL_DATADIR}/pipekit/pipelines")
 install(DIRECTORY configs/ DESTINATION "${CMAKE_INSTALL_DATADIR}/pipekit/configs")
+install(DIRECTORY models/ DESTINATION "${CMAKE_INSTALL_DATADIR}/pipekit/models")
