@@ -15,13 +15,16 @@ add_executable(test_plugin_dataset
   split_test.cpp
   voc_format_test.cpp
   voc_reader_test.cpp
-  voc_writer_test.cpp)
+  voc_writer_test.cpp
+  voc_eval_test.cpp
+  voc_source_test.cpp)
 target_include_directories(test_plugin_dataset PRIVATE ${TINYXML2_INCLUDE_DIR})
 target_link_libraries(test_plugin_dataset PRIVATE
   GTest::gmock
   GTest::gtest_main
   pipekit::pipekit
   pipekit_dataset_core
+  pipekit_dataset_eval
   opencv_core
   opencv_imgproc
   opencv_imgcodecs

@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+"""Test of tools/ssd: the prior rule of the model contract, the matching and the loss, and a short
+training run (a few steps on a tiny VOC dataset written here) through export: OpenCV must load the
+ONNX and agree with torch. Exits 77 (ctest's skip) when this Python has no torch or no cv2."""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+import unittest
+
+try:
+    import cv2
+    import numpy as np
+    import torch
+    import yaml
+except ImportError as e:  # pragma: no cover
+    print(f"skipped: {e}")
+    sys.exit(77)
+
+TOOLS = os.environ.get("PIPEKIT_SSD_TOOLS") or os.path.join(os.path.dirname(__file__), "..", "..", "tools", "ssd")
+sys.path.insert(0, os.path.abspath(TOOLS))
+import export  # noqa: E402
+import ssd  # noqa: E402
+import train  # noqa: E402
+import voc  # noqa: E402
+
+torch.set_num_threads(1)
+cv2.setNumThreads(1)
+
+SMALL = {
+    "input_size": [96, 64],
+    "roi": [8, 8, 144, 96],
+    "arch": "lite",
+    "priors": {"steps": [8, 16, 32], "feature_maps": [[12, 8], [6, 4], [3, 2]],
+               "min_sizes": [[12], [24], [40]], "max_sizes": [[24], [40], [64]],
+               "aspect_ratios": [[2], [2, 3], [2, 3]], "clip": False},
+}
+
+
+def write_dataset(root, n=6):
+    """n 160x112 images, 2 classes: red squares and green tall rectangles on grey."""
+    for d in ("Annotations", "JPEGImages", "ImageSets/Main"):
+        os.makedirs(os.path.join(root, d), exist_ok=True)
+    with open(os.path.join(root, "labels.txt"), "w") as f:
+        f.write("red_box\ngreen_bar\n")
+    rng = np.random.default_rng(0)
+    names = []
+    for i in range(n):
+        img = np.full((112, 160, 3), 110, np.uint8)
+        objs = []
+        x = int(rng.integers(12, 60)); y = int(rng.integers(12, 50))
+        img[y:y + 30, x:x + 30] = (30, 30, 220)
+        objs.append(("red_box", x + 1, y + 1, x + 30, y + 30, 0))
+        x = int(rng.integers(90, 130)); y = int(rng.integers(12, 40))
+        img[y:y + 50, x:x + 16] = (40, 200, 40)
+        objs.append(("green_bar", x + 1, y + 1, x + 16, y + 50, i % 3 == 0))
+        name = f"{i:06d}"
+        cv2.imwrite(os.path.join(root, "JPEGImages", name + ".jpg"), img)
+        with open(os.path.join(root, "Annotations", name + ".xml"), "w") as f:
+            f.write(f"<annotation><filename>{name}.jpg</filename><size><width>160</width><height>112</height>"
+                    "<depth>3</depth></size>")
+            for c, x1, y1, x2, y2, diff in objs:
+                f.write(f"<object><name>{c}</name><difficult>{int(diff)}</difficult><bndbox><xmin>{x1}</xmin>"
+                        f"<ymin>{y1}</ymin><xmax>{x2}</xmax><ymax>{y2}</ymax></bndbox></object>")
+            f.write("</annotation>")
+        names.append(name)
+    with open(os.path.join(root, "ImageSets/Main/train.txt"), "w") as f:
+        f.write("\n".join(names) + "\n")
+
+
+class Priors(unittest.TestCase):
+    def test_order_and_values_follow_the_contract(self):
+        cfg = ssd.PriorConfig(steps=[8], feature_maps=[[2, 1]], min_sizes=[[8]], max_sizes=[[32]],
+                              aspect_ratios=[[4]])
+        p = ssd.make_priors(cfg, (16, 8))
+        self.assertEqual(p.shape, (2 * 4, 4))  # 2 cells x (square, sqrt(s*max) square, 2 for ar 4)
+        W, H = 16, 8
+        # Cell (x 0, y 0): centre (4/16, 4/8); the s x s square, the 16 x 16 square, 16 x 4, 4 x 16.
+        np.testing.assert_allclose(p[0], [4 / W, 4 / H, 8 / W, 8 / H], atol=1e-7)
+        np.testing.assert_allclose(p[1], [4 / W, 4 / H, 16 / W, 16 / H], atol=1e-7)
+        np.testing.assert_allclose(p[2], [4 / W, 4 / H, 16 / W, 4 / H], atol=1e-7)
+        np.testing.assert_allclose(p[3], [4 / W, 4 / H, 4 / W, 16 / H], atol=1e-7)
+        # Next cell along x.
+        np.testing.assert_allclose(p[4], [12 / W, 4 / H, 8 / W, 8 / H], atol=1e-7)
+
+    def test_feature_maps_must_match_the_input(self):
+        cfg = ssd.PriorConfig(**SMALL["priors"])
+        cfg.validate((96, 64))
+        with self.assertRaisesRegex(ValueError, r"head 0: feature map 12x8 does not match input 104x64 at step 8"):
+            cfg.validate((104, 64))
+
+
+class Loss(unittest.TestCase):
+    def test_matching_and_hard_negative_mining(self):
+        cfg = ssd.PriorConfig(**SMALL["priors"])
+        priors = torch.from_numpy(ssd.make_priors(cfg, (96, 64)))
+        gt = torch.tensor([[0.1, 0.1, 0.35, 0.45], [0.6, 0.2, 0.8, 0.9]])
+        loc_t, conf_t = ssd.match(gt, torch.tensor([1, -1]), priors, [0.1, 0.2])
+        iou = ssd.box_iou(gt, ssd.center_to_corners(priors))
+        # Every prior with IoU >= 0.5 is matched; each box has at least its best prior.
+        self.assertTrue(bool((conf_t[iou[0] >= 0.5] == 1).all()))
+        self.assertEqual(int(conf_t[iou[0].argmax()]), 1)
+        self.assertEqual(int(conf_t[iou[1].argmax()]), -1)  # difficult: ignored
+        # Encoding inverts decoding.
+        pos = conf_t == 1
+        dec = ssd.decode(loc_t[pos], priors[pos], [0.1, 0.2])
+        np.testing.assert_allclose(dec.numpy(), gt[0].expand_as(dec).numpy(), atol=1e-5)
+        # 3 negatives per positive enter the confidence loss.
+        n_pos = int(pos.sum())
+        conf_p = torch.zeros(1, priors.shape[0], 3, requires_grad=True)
+        loc_p = torch.zeros(1, priors.shape[0], 4)
+        ll, lc = ssd.MultiBoxLoss()(loc_p, conf_p, loc_t[None], conf_t[None])
+        lc.backward()
+        used = (conf_p.grad.abs().sum(-1) > 0).sum().item()
+        self.assertEqual(used, 4 * n_pos)
+
+
+class TrainAndExport(unittest.TestCase):
+    def test_short_run_writes_a_model_opencv_runs_like_torch(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            data = os.path.join(tmp, "voc")
+            write_dataset(data)
+            cfg_path = os.path.join(tmp, "small.json")
+            with open(cfg_path, "w") as f:
+                json.dump(SMALL, f)
+            out = os.path.join(tmp, "model")
+            rc = train.main(["--data", data, "--out", out, "--config", cfg_path, "--max-steps", "4", "--batch", "3",
+                             "--warmup-steps", "2", "--threads", "1", "--cache-dir", os.path.join(tmp, "cache")])
+            self.assertEqual(rc, 0)
+            for f in ("model.onnx", "labels.txt", "detector.yaml", "checkpoint.pt", "training.json"):
+                self.assertTrue(os.path.isfile(os.path.join(out, f)), f)
+            with open(os.path.join(out, "labels.txt")) as f:
+                self.assertEqual(f.read(), "red_box\ngreen_bar\n")
+            with open(os.path.join(out, "detector.yaml")) as f:
+                det = yaml.safe_load(f)
+            self.assertEqual(det["model"], "model.onnx")
+            self.assertEqual(det["input_size"], [96, 64])
+            self.assertEqual(det["roi"], [8, 8, 144, 96])
+            self.assertEqual(det["priors"]["feature_maps"], [[12, 8], [6, 4], [3, 2]])
+            self.assertEqual(det["variances"], [0.1, 0.2])
+            self.assertTrue(det["swap_rb"])
+            # OpenCV runs the exported model on a real pre-processed image like torch does.
+            net = cv2.dnn.readNetFromONNX(os.path.join(out, "model.onnx"))
+            pre = voc.Preprocess(tuple(det["input_size"]), tuple(det["roi"]), det["swap_rb"], tuple(det["mean"]),
+                                 det["scale"])
+            img = cv2.imread(os.path.join(data, "JPEGImages", "000001.jpg"))
+            blob = pre.blob(img)
+            net.setInput(blob)
+            loc, conf = net.forward(["loc", "conf"])
+            P = len(ssd.make_priors(train.prior_config(det | {"priors": det["priors"]}), (96, 64)))
+            self.assertEqual(loc.shape, (1, P, 4))
+            self.assertEqual(conf.shape, (1, P, 3))
+            np.testing.assert_allclose(conf.sum(-1), 1.0, atol=1e-5)
+            model, _ = train.load_checkpoint(os.path.join(out, "checkpoint.pt"))
+            model.softmax = True
+            with torch.no_grad():
+                tl, tc = model(torch.from_numpy(blob))
+            self.assertLess(float(np.abs(tl.numpy() - loc).max()), 1e-4)
+            self.assertLess(float(np.abs(tc.numpy() - conf).max()), 1e-4)
+
+    def test_untrained_model_exports(self):
+        # A fresh model has many equal initialisers (zero biases, identical folded BatchNorms): the
+        # exporter must not turn them into Identity nodes, which OpenCV 4.6 rejects.
+        cfg = json.loads(json.dumps(train.DEFAULTS)) | SMALL | {"classes": ["a", "b"]}
+        model = train.build_model(cfg)
+        with tempfile.TemporaryDirectory() as tmp:
+            worst = export.export_onnx(model, (96, 64), os.path.join(tmp, "m.onnx"), log=lambda s: None)
+            self.assertLess(worst, 1e-4)
+            cv2.dnn.readNetFromONNX(os.path.join(tmp, "m.onnx"))
+
+    def test_errors_name_the_problem(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaisesRegex(voc.DatasetError, r"no such split list \(split 'val'\)"):
+                data = os.path.join(tmp, "voc")
+                write_dataset(data, n=1)
+                voc.VocDataset(data, "val")
+            with open(os.path.join(data, "Annotations", "000000.xml"), "w") as f:
+                f.write("<annotation><size><width>160</width><height>112</height></size><object><name>cat</name>"
+                        "<bndbox><xmin>1</xmin><ymin>1</ymin><xmax>5</xmax><ymax>5</ymax></bndbox></object></annotation>")
+            with self.assertRaisesRegex(voc.DatasetError, r"000000.xml: object 0 has class 'cat', which labels.txt"):
+                voc.VocDataset(data, "train")
+            bad = dict(SMALL, arch="nope")
+            with self.assertRaisesRegex(train.ConfigError, r"unknown arch 'nope'"):
+                train.build_model(dict(train.DEFAULTS, **bad, classes=["a"]))
+
+
+if __name__ == "__main__":
+    unittest.main()
