@@ -3,7 +3,7 @@
 #   make test   install what is missing, build, run every test
 PRESET ?= dev
 BUILD_DIR ?= build
-PIPELINE ?= pipelines/pick_demo.yaml
+PIPELINE ?= pipelines/grasp.yaml
 FUZZ_SECONDS ?= 60
 
 .PHONY: all deps build run test asan tsan fuzz bench install clean

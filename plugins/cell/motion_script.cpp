@@ -4,6 +4,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "acknowledgement.hpp"
 #include "pipekit/error.hpp"
 
 namespace pipekit::cell {
@@ -26,15 +27,6 @@ std::vector<double> numbers(const Value& v, std::size_t k, std::string_view key,
     out.push_back(e.as_double());
   }
   return out;
-}
-
-/// R = Rz(yaw) Ry(pitch) Rx(roll), the convention of the robot's tool pose (the paper's R = Rz Ry Rx).
-Quat quat_from_rpy(double roll, double pitch, double yaw) {
-  const double cr = std::cos(roll / 2), sr = std::sin(roll / 2);
-  const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
-  const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
-  return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-          cr * cp * sy - sr * sp * cy};
 }
 
 const char* action_name(MotionScript::Action a) {
@@ -151,43 +143,31 @@ Status MotionScript::issue(Context& ctx, std::size_t k) {
 Status MotionScript::check(Context& ctx, bool& acknowledged) {
   acknowledged = false;
   const Step& s = steps_[next_];
-  const double elapsed_s = static_cast<double>((ctx.timestamp() - issued_at_).count()) * 1e-9;
+  const double elapsed_s = seconds_between(issued_at_, ctx.timestamp());
   const std::uint64_t id = s.tool.id;
+  Acknowledgement ack;
   switch (s.action) {
     case Action::kWait:
       acknowledged = elapsed_s >= s.wait_s;
       return Status::ok();
     case Action::kMoveTo:
-    case Action::kMoveJoints: {
-      if (s.action == Action::kMoveTo) {
-        if (const MotionResult* r = ctx.try_get(kIk); r != nullptr && r->id == id && r->outcome != MotionOutcome::kDone &&
-                                                         r->outcome != MotionOutcome::kNone)
-          return Status::error(s.text + ": " + to_string(r->outcome) + " by the IK: " + r->reason);
-      }
-      if (const RobotState* st = ctx.try_get(kRobot); st != nullptr && st->last_id == id) {
-        if (st->last_outcome == MotionOutcome::kDone) {
-          acknowledged = true;
-          return Status::ok();
-        }
-        if (st->last_outcome == MotionOutcome::kRejected || st->last_outcome == MotionOutcome::kFailed)
-          return Status::error(s.text + ": " + to_string(st->last_outcome) + " by the robot: " + st->message);
-      }
+    case Action::kMoveJoints:
+      ack = motion_acknowledgement(s.action == Action::kMoveTo ? ctx.try_get(kIk) : nullptr, ctx.try_get(kRobot), id);
       break;
-    }
     case Action::kGripper: {
-      if (const GripperState* g = ctx.try_get(kGripper); g != nullptr && g->last_id == id) {
-        if (g->last_outcome == MotionOutcome::kDone) {
-          if (params_.require_hold && s.gripper.action == GripperAction::kClose && g->hold != GripperHold::kHolding)
-            return Status::error(s.text + ": the gripper closed on nothing" + (g->message.empty() ? "" : ": " + g->message));
-          acknowledged = true;
-          return Status::ok();
-        }
-        if (g->last_outcome == MotionOutcome::kRejected || g->last_outcome == MotionOutcome::kFailed)
-          return Status::error(s.text + ": " + to_string(g->last_outcome) + " by the gripper: " + g->message);
-      }
+      const GripperState* g = ctx.try_get(kGripper);
+      ack = gripper_acknowledgement(g, id);
+      if (ack.kind == Acknowledgement::Kind::kDone && params_.require_hold && s.gripper.action == GripperAction::kClose &&
+          g->hold != GripperHold::kHolding)
+        return Status::error(s.text + ": the gripper closed on nothing" + (g->message.empty() ? "" : ": " + g->message));
       break;
     }
   }
+  if (ack.kind == Acknowledgement::Kind::kDone) {
+    acknowledged = true;
+    return Status::ok();
+  }
+  if (ack.kind == Acknowledgement::Kind::kRefused) return Status::error(s.text + ": " + ack.text());
   if (elapsed_s > s.timeout_s)
     return Status::error(s.text + ": not acknowledged within " + std::to_string(s.timeout_s) + " s");
   return Status::ok();

@@ -1,0 +1,85 @@
+# The grasping cell, simulated end to end: the Kinect v2 sees the table, a detector finds the objects,
+# their depth and the calibration put them in the robot base {0}, and the pick sequencer takes them one
+# by one into the bin (approach, open, descend, close, lift, carry, release, home), each motion through
+# the IK and the arm's safety check. The run ends when the table is clear, with a summary of every pick;
+# it fails (exit 1) when an object is left or a device fails. See docs/grasp.md.
+#
+#   pipe-run pipelines/grasp.yaml --deterministic
+#   pipe-run pipelines/grasp.yaml --set world.count=[8] --set world.seed=3 --deterministic
+#   pipe-run pipelines/grasp.yaml --set robot.time_scale=1 --set gripper.time_scale=1 --set view.port=8090
+#       (real time; watch http://127.0.0.1:8090/ in a browser)
+#
+# The detector is the shipped SSD model; the simulator's oracle (gt_detections) takes its place by
+# changing the `detector` entry's type and inputs.
+pipekit: 1
+name: grasp
+
+resources:
+  world:
+    type: sim_world
+    # Four objects scattered over the pick area: cans, a cup, a bottle, a box. `classes: []` and
+    # `count: [20]` put all twenty of the paper's objects out (placement permitting).
+    params: {scene: ../configs/scenes/paper.yaml, placement: random, classes: [1, 2, 4, 8, 20], count: [4], seed: 13}
+
+nodes:
+  camera:
+    type: sim_kinect
+    # A bound on the run: 3000 frames (100 s at 30 Hz) is far more than four picks need; the run ends
+    # when the sequencer is done.
+    params: {camera: ../configs/cameras/kinect_v2_sim.yaml, frames: 3000, fps: 30}
+
+  # The shipped SSD (models/tabletop20_ssd, trained on the simulated cell's images by tools/ssd). The
+  # simulator's oracle instead, the true visible boxes with score 1 (to take detection error out):
+  #   detector: {type: gt_detections, params: {min_visible_fraction: 0.4},
+  #              inputs: {ground_truth: camera.ground_truth, info: camera.info}}
+  detector:
+    type: ssd_detector
+    params: {model_config: ../models/tabletop20_ssd/detector.yaml}
+    inputs: {image: camera.color}
+
+  # The point-cloud sampler: each object's own depth points, the table removed; its axis and its top's
+  # height. The paper's centre sampler instead (docs/grasp.md: it needs the catalogue's class_info):
+  #   register: {type: depth_to_color, inputs: {depth: camera.depth, info: camera.info}}
+  #   sampler: {type: center_depth_sampler, inputs: {detections: detector.detections,
+  #                                                  depth: register.registered, info: camera.info}}
+  sampler:
+    type: pcl_depth_sampler
+    params: {calibration: ../configs/calib/sim_cell.yaml}
+    inputs: {detections: detector.detections, depth: camera.depth, info: camera.info}
+
+  localiser:
+    type: pixel_to_base
+    params: {calibration: ../configs/calib/sim_cell.yaml}
+    inputs: {samples: sampler.samples}
+
+  sequencer:
+    type: pick_sequencer
+    inputs: {objects: localiser.objects, robot: robot.state, gripper: gripper.state, ik: ik.result}
+    params:
+      select: nearest
+      pick_area_m: [0.45, 0.85, 0.15, 0.75]   # the scene's pick area; the bin lies outside it
+      max_reach_m: 0.85                       # a top-down grasp farther out is beyond the arm (docs/grasp.md)
+      dropoff_xyz_m: [0.30, -0.30, 0.35]      # over the bin
+      home_xyz_m: [0.30, 0.20, 0.45]
+      settle_frames: 3
+      empty_frames: 15
+      retries: 0                              # as in the paper: a failed grasp is not retried
+      fail_unless_clear: true                 # exit 1 unless every object went into the bin
+
+  ik:
+    type: epson_ik
+    inputs: {target: sequencer.tool_target, state: robot.state}
+
+  robot:
+    type: sim_robot
+    inputs: {target: ik.joints}
+
+  gripper:
+    type: sim_gripper
+    inputs: {command: sequencer.gripper_command}
+
+  # The live view: every 30th annotated frame in build/grasp/; the MJPEG server is off (port 0).
+  view:
+    type: viewer
+    inputs: {image: camera.color, detections: detector.detections, objects: localiser.objects, target: sequencer.target}
+    params: {folder: ../build/grasp, every: 30, port: 0}

@@ -1,0 +1,68 @@
+// pipelines/grasp.yaml end to end: the simulated cell clears a short table; a stop in the middle of a
+// motion ends safely; grasp_real.yaml validates.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pipeline_fixture.hpp"
+
+namespace pipekit::pipelines::test {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+class Grasp : public Pipelines {};
+
+TEST_F(Grasp, ClearsAShortTableIntoTheBin) {
+  const Process p = pipe_run(pipeline("grasp.yaml") + " --deterministic --set world.count=[2] --set world.seed=3" +
+                             " --set sequencer.empty_frames=5 --set view.folder=" + (dir_ / "view").string());
+  ASSERT_EQ(p.status, 0) << p.output;
+  EXPECT_THAT(p.output, HasSubstr("sequencer: t=0.100 s: pick 1: "));
+  EXPECT_THAT(p.output, HasSubstr("pick 1: the gripper says: released object"));
+  EXPECT_THAT(p.output, HasSubstr("pick 2: the gripper says: released object"));
+  EXPECT_THAT(p.output, HasSubstr("done: the table is clear (nothing to pick for 5 frames)"));
+  EXPECT_THAT(p.output, HasSubstr("summary: 2 picked, 0 failed, 0 skipped, 0 aborted"));
+  EXPECT_THAT(p.output, Not(HasSubstr("error")));
+  EXPECT_GE(count_files(dir_ / "view"), 1U) << "the viewer wrote its frames";
+}
+
+TEST_F(Grasp, AnEmptyTableIsDoneAtOnce) {
+  // Nothing to detect: the sequencer waits empty_frames frames and ends the run, exit 0.
+  const Process p = pipe_run(pipeline("grasp.yaml") + " --deterministic --set world.placement=none --set sequencer.empty_frames=3" +
+                             " --set view.folder=" + (dir_ / "view").string());
+  ASSERT_EQ(p.status, 0) << p.output;
+  EXPECT_THAT(p.output, HasSubstr("done: the table is clear (nothing to pick for 3 frames)"));
+  EXPECT_THAT(p.output, HasSubstr("summary: 0 picked, 0 failed, 0 skipped, 0 aborted; up to 0 objects seen in one of 6 frames"));
+}
+
+TEST_F(Grasp, AStopInTheMiddleOfAPickSendsNothingMore) {
+  // --duration stops the run as Ctrl-C does (the engine's stop request), here 0.1 s into the first pick.
+  const Process p = pipe_run(pipeline("grasp.yaml") + " --deterministic --duration 0.2 --set view.folder=" + (dir_ / "view").string());
+  EXPECT_EQ(p.status, 0) << p.output;
+  EXPECT_THAT(p.output, HasSubstr("no further commands"));
+  EXPECT_THAT(p.output, HasSubstr("summary: 0 picked, 0 failed, 0 skipped, 1 aborted"));
+  EXPECT_THAT(p.output, Not(HasSubstr("pick 1: release")));
+}
+
+TEST_F(Grasp, CtrlCDuringARealTimeMotionStopsTheArmWhereItIs) {
+  // Real time: the simulated arm takes its motions' durations. SIGINT after 4 s lands during the first
+  // pick (the first frames and the approach take about that long on a loaded machine: either way the
+  // run must stop cleanly with exit 130 and the summary).
+  const Process p = pipe_run(pipeline("grasp.yaml") + " --set robot.time_scale=1 --set gripper.time_scale=1 --set view.folder=" +
+                             (dir_ / "view").string() + " 2>&1 & p=$!; sleep 4; kill -INT $p; wait $p");
+  EXPECT_EQ(p.status, 130) << p.output;
+  EXPECT_THAT(p.output, HasSubstr("SIGINT received, stopping"));
+  EXPECT_THAT(p.output, HasSubstr("no further commands"));
+  EXPECT_THAT(p.output, HasSubstr("summary: "));
+}
+
+TEST_F(Grasp, TheRealCellsPipelineValidates) {
+  const Process p = pipe_run("--validate " + pipeline("grasp_real.yaml"));
+  EXPECT_EQ(p.status, 0) << p.output;
+  EXPECT_THAT(p.output, HasSubstr("grasp_real.yaml: ok"));
+}
+
+}  // namespace
+}  // namespace pipekit::pipelines::test
