@@ -6,6 +6,7 @@
 #   bench/dds/run.sh                   # BUILD=build-release by default (needs bench_dds, pipe-run, the dds plugin)
 #   BUILD=build bench/dds/run.sh
 #   N_6MB=400 bench/dds/run.sh          # more samples per throughput run
+#   REPS=9 bench/dds/run.sh             # raw and pipekit throughput runs per size (medians compared; default 5)
 #
 # Every side uses the same Cyclone configuration: the one dds_publisher and dds_subscriber generate by
 # default (loopback only, unicast discovery, 64 kB messages, up to 8 MB socket buffers), printed by
@@ -31,6 +32,7 @@ PIPE_RUN="$BUILD/bin/pipe-run"
 for f in "$BENCH" "$PIPE_RUN"; do [[ -x "$f" ]] || { echo "run.sh: $f is missing; build bench_dds and pipe-run" >&2; exit 2; }; done
 command -v ddsperf >/dev/null || { echo "run.sh: ddsperf is missing (Debian: cyclonedds-tools)" >&2; exit 2; }
 mkdir -p "$OUT"
+rm -f "$OUT/throughput_runs.log"
 export PIPEKIT_CACHE_DIR="$OUT/plugin-cache"
 
 DOMAIN=$(( 100 + $$ % 100 ))
@@ -92,19 +94,27 @@ for i in 0 1 2; do
   topic="/bench/s$b"
   # --- throughput
   read -r dp_rate dp_mb < <(ddsperf_tput "$b")
-  "$BENCH" raw-sub "$DOMAIN" "$topic" "$n" > "$OUT/raw_sub_$b.log" 2>&1 &
-  sp=$!; sleep 0.5
-  "$BENCH" raw-pub "$DOMAIN" "$topic" "$b" "$n" > "$OUT/raw_pub_$b.log" 2>&1
-  wait "$sp"
-  raw_rate=$(sed -n 's/.*: \([0-9.]*\) samples\/s, \([0-9.]*\) MB\/s/\1/p' "$OUT/raw_sub_$b.log")
-  raw_mb=$(sed -n 's/.*samples\/s, \([0-9.]*\) MB\/s/\1/p' "$OUT/raw_sub_$b.log")
-  sub_yaml "$topic" "$n"
-  "$PIPE_RUN" "$OUT/sub.yaml" > "$OUT/pipekit_sub_$b.log" 2>&1 &
-  sp=$!; sleep 0.5
-  "$BENCH" node-pub "$DOMAIN" "$topic" "$b" "$n" > "$OUT/node_pub_$b.log" 2>&1
-  wait "$sp"
-  pk_rate=$(sed -n 's/.*; \([0-9.]*\) samples\/s.*/\1/p' "$OUT/pipekit_sub_$b.log")
-  pk_mb=$(sed -n 's/.*samples\/s, \([0-9.]*\) MB\/s.*/\1/p' "$OUT/pipekit_sub_$b.log")
+  # Raw and pipekit alternate REPS times (default 5) and the medians are compared: on this machine one
+  # throughput run can differ from the next by 30 % or more, idle or not.
+  raw_rates=(); pk_rates=()
+  for ((rep = 0; rep < ${REPS:-5}; rep++)); do
+    "$BENCH" raw-sub "$DOMAIN" "$topic" "$n" > "$OUT/raw_sub_$b.log" 2>&1 &
+    sp=$!; sleep 0.5
+    "$BENCH" raw-pub "$DOMAIN" "$topic" "$b" "$n" > "$OUT/raw_pub_$b.log" 2>&1
+    wait "$sp"
+    raw_rates+=("$(sed -n 's/.*: \([0-9.]*\) samples\/s, \([0-9.]*\) MB\/s/\1/p' "$OUT/raw_sub_$b.log")")
+    sub_yaml "$topic" "$n"
+    "$PIPE_RUN" "$OUT/sub.yaml" > "$OUT/pipekit_sub_$b.log" 2>&1 &
+    sp=$!; sleep 0.5
+    "$BENCH" node-pub "$DOMAIN" "$topic" "$b" "$n" > "$OUT/node_pub_$b.log" 2>&1
+    wait "$sp"
+    pk_rates+=("$(sed -n 's/.*; \([0-9.]*\) samples\/s.*/\1/p' "$OUT/pipekit_sub_$b.log")")
+  done
+  echo "throughput $b: raw ${raw_rates[*]}; pipekit ${pk_rates[*]}" >> "$OUT/throughput_runs.log"
+  raw_rate=$(printf '%s\n' "${raw_rates[@]}" | sort -g | awk '{v[NR]=$1} END {print v[int((NR+1)/2)]}')
+  pk_rate=$(printf '%s\n' "${pk_rates[@]}" | sort -g | awk '{v[NR]=$1} END {print v[int((NR+1)/2)]}')
+  raw_mb=$(awk -v r="$raw_rate" -v b="$b" 'BEGIN {printf "%.1f", r * b / 1e6}')
+  pk_mb=$(awk -v r="$pk_rate" -v b="$b" 'BEGIN {printf "%.1f", r * b / 1e6}')
   over=$(awk -v r="$raw_rate" -v p="$pk_rate" 'BEGIN {printf "%+.1f %%", (r/p - 1) * 100}')
   rows_tput+=("| ${names[$i]} | $dp_rate ($dp_mb MB/s) | $raw_rate ($raw_mb MB/s) | $pk_rate ($pk_mb MB/s) | $over |")
   # --- round trip
