@@ -31,32 +31,13 @@ nodes:
       max_reach_m: 0.85
       dropoff_xyz_m: [0.30, -0.30, 0.35]      # over the bin
       home_xyz_m: [0.30, 0.20, 0.45]
-      settle_frames: 3
+      # Longer than grasp.yaml's 3: a pick reaches the perception side's world through the gripper
+      # state crossing DDS and sim_world_mirror, so frames drawn just after the arm went home may
+      # still show the object taken (with 3, a real-time run picked at an object already in the bin).
+      settle_frames: 10
       empty_frames: 15
       retries: 0
       fail_unless_clear: true
-      # As grasp.yaml: each class's height and surface-to-axis distance (configs/objects/paper_objects.yaml).
-      class_info:
-        pepsi_can: {height_m: 0.1155, axis_offset_m: 0.0330}
-        coffee_can: {height_m: 0.1275, axis_offset_m: 0.0265}
-        energy_drink_can: {height_m: 0.1332, axis_offset_m: 0.0265}
-        coke_can: {height_m: 0.1155, axis_offset_m: 0.0330}
-        water_bottle: {height_m: 0.2185, axis_offset_m: 0.0320}
-        green_tea_bottle: {height_m: 0.2277, axis_offset_m: 0.0330}
-        cola_bottle: {height_m: 0.2275, axis_offset_m: 0.0325}
-        yogurt_drink_bottle: {height_m: 0.1786, axis_offset_m: 0.0290}
-        sports_drink_bottle: {height_m: 0.2205, axis_offset_m: 0.0340}
-        juice_box: {height_m: 0.1465, axis_offset_m: 0.0200}
-        milk_box: {height_m: 0.1375, axis_offset_m: 0.0225}
-        tea_box: {height_m: 0.1800, axis_offset_m: 0.0250}
-        waisted_cup: {height_m: 0.1622, axis_offset_m: 0.0220}
-        soy_sauce_bottle: {height_m: 0.1962, axis_offset_m: 0.0300}
-        juice_bottle: {height_m: 0.2321, axis_offset_m: 0.0400}
-        ketchup_bottle: {height_m: 0.2093, axis_offset_m: 0.0300}
-        milk_tea_bottle: {height_m: 0.1822, axis_offset_m: 0.0360}
-        large_water_bottle: {height_m: 0.2355, axis_offset_m: 0.0380}
-        biscuit_box: {height_m: 0.1156, axis_offset_m: 0.0275}
-        noodle_cup: {height_m: 0.1214, axis_offset_m: 0.0371}
 
   ik:
     type: epson_ik

@@ -1,5 +1,5 @@
 # grasp.yaml split in two processes over DDS (plugin dds, docs/dds.md): this side sees the table
-# (the Kinect, the detector, depth registered to colour, the depth sampler, the camera-to-base step) and
+# (the Kinect, the detector, the point-cloud depth sampler, the camera-to-base step) and
 # publishes the localised objects on /cell/objects; motion.yaml subscribes to them, runs the pick
 # sequencer, the IK and the arm and gripper, and publishes their states back. Run both, on one host
 # (loopback, the default) or on two (docs/dds.md, "Two machines"):
@@ -27,18 +27,16 @@ nodes:
     # 900 frames (30 s at 30 Hz) bound the run; the motion side needs well under 100 to clear the table.
     params: {camera: ../../configs/cameras/kinect_v2_sim.yaml, frames: 900, fps: 30}
 
+  # As grasp.yaml: the shipped SSD and the point-cloud sampler on the raw depth image.
   detector:
-    type: gt_detections
-    params: {min_visible_fraction: 0.4}
-    inputs: {ground_truth: camera.ground_truth, info: camera.info}
-
-  register:
-    type: depth_to_color
-    inputs: {depth: camera.depth, info: camera.info}
+    type: ssd_detector
+    params: {model_config: ../../models/tabletop20_ssd/detector.yaml}
+    inputs: {image: camera.color}
 
   sampler:
-    type: center_depth_sampler
-    inputs: {detections: detector.detections, depth: register.registered, info: camera.info}
+    type: pcl_depth_sampler
+    params: {calibration: ../../configs/calib/sim_cell.yaml}
+    inputs: {detections: detector.detections, depth: camera.depth, info: camera.info}
 
   localiser:
     type: pixel_to_base

@@ -253,7 +253,10 @@ Status PickSequencer::idle(Context& ctx) {
     summary(ctx);
     std::size_t unpicked = 0;
     for (const PickResult& r : results_) unpicked += r.outcome == PickOutcome::kPicked ? 0 : 1;
-    if (params_.fail_unless_clear && (!clear || unpicked > 0))
+    if (params_.fail_unless_clear && clear && unpicked > 0)
+      return Status::error(std::to_string(unpicked) + " pick(s) failed or skipped, although " + why +
+                           " (fail_unless_clear)");
+    if (params_.fail_unless_clear && !clear)
       return Status::error("the table is not clear: " + why + "; " + std::to_string(unpicked) +
                            " pick(s) failed or skipped (fail_unless_clear)");
     return params_.stop_when_done ? Status::end_of_stream() : Status::ok();

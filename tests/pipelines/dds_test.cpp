@@ -115,6 +115,25 @@ TEST_F(DdsPipelines, CameraAndPerceptionProcessesOverLoopback) {
   exchange("", "", "", "", unique_domain(1), 8);
 }
 
+// The shipped split pipelines together do what grasp.yaml does in one process: the motion side,
+// fed only by what the perception side publishes, clears the table into the bin and exits 0; the
+// perception side is bounded to 200 frames (its camera cannot be stopped from the other process).
+TEST_F(DdsPipelines, TheSplitPipelinesClearTheTableTogether) {
+  const int domain = unique_domain(7);
+  const std::string d = " --set to_motion.domain_id=" + std::to_string(domain) + " --set to_ros.domain_id=" +
+                        std::to_string(domain) + " --set robot_state.domain_id=" + std::to_string(domain) +
+                        " --set gripper_state.domain_id=" + std::to_string(domain);
+  const std::string m = " --set objects.domain_id=" + std::to_string(domain) + " --set state_out.domain_id=" +
+                        std::to_string(domain) + " --set gripper_out.domain_id=" + std::to_string(domain) +
+                        " --set joint_states.domain_id=" + std::to_string(domain);
+  auto motion = std::async(std::launch::async, [&] { return run_in("", pipeline("split/motion.yaml") + m); });
+  const Process per = run_in("", pipeline("split/perception.yaml") + " --set camera.frames=200" + d);
+  const Process mot = motion.get();
+  ASSERT_EQ(mot.status, 0) << mot.output << "\n--- perception ---\n" << per.output;
+  EXPECT_THAT(mot.output, HasSubstr("summary: 4 picked, 0 failed, 0 skipped, 0 aborted"));
+  EXPECT_EQ(per.status, 0) << per.output;
+}
+
 TEST_F(DdsPipelines, AcrossTwoNetworkNamespaces) {
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root (ip netns add)";
   const std::string id = std::to_string(::getpid() % 100000);

@@ -350,6 +350,26 @@ TEST(PickSequencer, FailUnlessClearMakesALeftObjectAnError) {
                                      "remain); 1 pick(s) failed or skipped (fail_unless_clear)"));
 }
 
+TEST(PickSequencer, FailUnlessClearMakesAFailedPickAnErrorEvenWhenTheTableEndsClear) {
+  // The grasp closes on nothing and the object is gone from the table afterwards (it fell into the
+  // bin, or a person took it): the table is clear, but not by the cell's doing.
+  NodeHarness h("pick_sequencer", "{" + kBase + ", fail_unless_clear: true}", options());
+  initial(h);
+  frames(h, 0, 70, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
+  frames(h, 70, 300, frame({}));
+  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
+  h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
+  h.push("robot", robot(3, MotionOutcome::kDone), at_ms(25));
+  h.push("gripper", gripper(4, MotionOutcome::kDone, GripperHold::kEmpty, "no object between the jaws"), at_ms(35));
+  h.push("gripper", gripper(5, MotionOutcome::kDone), at_ms(45));  // reopen
+  h.push("robot", robot(6, MotionOutcome::kDone), at_ms(55));      // retreat
+  h.push("robot", robot(7, MotionOutcome::kDone), at_ms(65));      // home
+  const Status s = h.run();
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_THAT(s.message(), HasSubstr("1 pick(s) failed or skipped, although the table is clear (nothing to pick for 3 frames) "
+                                     "(fail_unless_clear)"));
+}
+
 TEST(PickSequencer, AGripperThatCannotTellAHoldIsCheckedByTheCamera) {
   // A hobby servo (hold: unknown): the pick is carried through; the camera still sees the can where it
   // was, so the pick is corrected to failed and the can is not tried again.
