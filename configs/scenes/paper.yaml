@@ -43,8 +43,14 @@ chessboard:
   X_F_board: {xyz_m: [-0.135, -0.090, 0.012], rpy_deg: [0, 0, 0]}
   X_B_board: {xyz_m: [0.52, 0.36, 0.30], rpy_deg: [0, 0, 0]}
 
-# Where the paper placed its objects: x 0.5 ... 0.8 m, y 0.2 ... 0.7 m, with a margin for the footprints.
-pick_area: {x_m: [0.45, 0.85], y_m: [0.15, 0.75]}
+# Where objects are picked: the part of the table the arm reaches from above. The paper placed its
+# objects at x 0.5 ... 0.8 m, y 0.2 ... 0.7 m, but its own arm (upper arm and forearm 0.40 m each, joint 2
+# 0.32 m up and 0.10 m out, the tool 0.276 m below the wrist centre) reaches a top-down tool point only
+# about 0.85 m from the base's axis at the approach height above a 0.24 m bottle: the far corner of that
+# area, 1.06 m out, cannot be grasped from above. The pick area keeps the paper's near corner and stops
+# where the arm still reaches: every object's axis inside it is at most 0.84 m from the base's axis
+# (docs/grasp.md, "Where the arm reaches"). The camera sees the whole of the paper's area (scatter.area).
+pick_area: {x_m: [0.45, 0.70], y_m: [0.15, 0.51]}
 
 # The paper's four localisation positions (its section 4.1), in order: position 1 ... 4.
 paper_positions:
@@ -53,28 +59,34 @@ paper_positions:
   - [0.50, 0.70]
   - [0.60, 0.60]
 
-# The six grasp regions of the grasping experiment: the pick area as a 2 x 3 grid, numbered along x
-# first, then along y (region 1 nearest the robot's x axis):
-#   y 0.55 ... 0.75   5 | 6
-#   y 0.35 ... 0.55   3 | 4
-#   y 0.15 ... 0.35   1 | 2
-#                     x 0.45 ... 0.65 | 0.65 ... 0.85
+# The six grasp regions of the grasping experiment: the pick area as a 2 x 3 grid of 0.125 x 0.12 m,
+# numbered along x first, then along y (region 1 nearest the robot's x axis); an object's footprint lies
+# inside its region:
+#   y 0.39 ... 0.51   5 | 6
+#   y 0.27 ... 0.39   3 | 4
+#   y 0.15 ... 0.27   1 | 2
+#                     x 0.45 ... 0.575 | 0.575 ... 0.70
 grasp_regions:
-  - {x_m: [0.45, 0.65], y_m: [0.15, 0.35]}
-  - {x_m: [0.65, 0.85], y_m: [0.15, 0.35]}
-  - {x_m: [0.45, 0.65], y_m: [0.35, 0.55]}
-  - {x_m: [0.65, 0.85], y_m: [0.35, 0.55]}
-  - {x_m: [0.45, 0.65], y_m: [0.55, 0.75]}
-  - {x_m: [0.65, 0.85], y_m: [0.55, 0.75]}
+  - {x_m: [0.45, 0.575], y_m: [0.15, 0.27]}
+  - {x_m: [0.575, 0.70], y_m: [0.15, 0.27]}
+  - {x_m: [0.45, 0.575], y_m: [0.27, 0.39]}
+  - {x_m: [0.575, 0.70], y_m: [0.27, 0.39]}
+  - {x_m: [0.45, 0.575], y_m: [0.39, 0.51]}
+  - {x_m: [0.575, 0.70], y_m: [0.39, 0.51]}
 
 # Random scenes (placement mode random, and World::scatter() for dataset generation): 3 to 10 of the 20
-# objects, each at most once, in the pick area, 20 mm apart.
+# objects, each at most once, 20 mm apart, anywhere in the paper's area x 0.45 ... 0.85, y 0.15 ... 0.75 m:
+# the part of the table the camera and the detector are made for, wider than the pick area so that the
+# detector also knows objects at the paper's localisation positions. A random scene to be cleared by
+# the arm asks for the pick area instead (the sim_world parameter `area: pick_area`).
 scatter:
   objects: all
   count: [3, 10]
   min_gap_m: 0.02
+  area: {x_m: [0.45, 0.85], y_m: [0.15, 0.75]}
 
-# All 20 objects on a 4 x 5 grid in the pick area (the default scene; experiments override it).
+# All 20 objects on a 4 x 5 grid in the paper's area (the default scene: the localisation experiment
+# takes its objects from it; the far columns are beyond the arm's reach, see pick_area).
 placement:
   mode: explicit
   seed: 1

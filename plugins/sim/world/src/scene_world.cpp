@@ -142,6 +142,7 @@ std::vector<WorldLoadError> SceneWorld::load(const SceneWorldParams& params) {
     }
   }
   if (params.min_gap_m >= 0) scatter.min_gap_m = params.min_gap_m;
+  if (params.area == "pick_area") scatter.area = scene.pick_area;
 
   // The initial placement.
   PlacementSpec placement = scene.placement;

@@ -186,7 +186,7 @@ TEST(Placement, RandomScenesAreOnTheTableInTheAreaAndDoNotOverlap) {
       const ObjectState& o = s->objects[i];
       classes.insert(o.class_id);
       EXPECT_EQ(o.X_BO.position_m.z, 0.0);
-      EXPECT_TRUE(footprint_inside(o, scene.pick_area)) << "seed " << seed << " object " << o.class_id;
+      EXPECT_TRUE(footprint_inside(o, scene.scatter.area)) << "seed " << seed << " object " << o.class_id;
       const ObjectClass& ci = *scene.catalogue.find(o.class_id);
       for (std::size_t j = 0; j < i; ++j) {
         const ObjectState& q = s->objects[j];
@@ -199,6 +199,32 @@ TEST(Placement, RandomScenesAreOnTheTableInTheAreaAndDoNotOverlap) {
     EXPECT_EQ(classes.size(), s->objects.size()) << "each class at most once";
   }
   EXPECT_GT(counts.size(), 3U) << "the count is drawn from the range";
+}
+
+// The paper scene scatters over the whole area the camera sees, wider than the pick area the arm
+// reaches; `area: pick_area` keeps a random scene where the arm can clear it.
+TEST(Placement, RandomScenesCanBeKeptInThePickArea) {
+  SceneWorld wide;
+  ASSERT_EQ(messages(wide.load(paper("random"))), "");
+  const Scene& scene = wide.scene();
+  EXPECT_GT(scene.scatter.area.x_max_m, scene.pick_area.x_max_m + 0.1);
+  EXPECT_GT(scene.scatter.area.y_max_m, scene.pick_area.y_max_m + 0.1);
+  bool outside = false;
+  SceneWorld narrow;
+  SceneWorldParams p = paper("random");
+  p.area = "pick_area";
+  p.count = {4};
+  ASSERT_EQ(messages(narrow.load(p)), "");
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    std::string error;
+    ASSERT_TRUE(wide.scatter(seed, &error)) << error;
+    for (const ObjectState& o : wide.snapshot()->objects) outside = outside || !footprint_inside(o, scene.pick_area);
+    ASSERT_TRUE(narrow.scatter(seed, &error)) << error;
+    ASSERT_EQ(narrow.snapshot()->objects.size(), 4U);
+    for (const ObjectState& o : narrow.snapshot()->objects)
+      EXPECT_TRUE(footprint_inside(o, scene.pick_area)) << "seed " << seed << " object " << o.class_id;
+  }
+  EXPECT_TRUE(outside) << "the scene's own scatter area reaches beyond the pick area";
 }
 
 TEST(Placement, ScatterOfAChosenListOfClasses) {

@@ -45,6 +45,7 @@ struct SceneWorldParams {
   std::vector<std::int64_t> classes;
   std::vector<std::int64_t> count;
   double min_gap_m = -1.0;
+  std::string area = "scatter";
   bool chessboard = false;
   double finger_length_m = GripperGeometry{}.finger_length_m;
   double finger_width_m = GripperGeometry{}.finger_width_m;
@@ -75,6 +76,10 @@ struct SceneWorldParams {
     v.field("min_gap_m", min_gap_m, "random placement and scatter(): clearance between objects; -1 = the scene's")
         .unit("m")
         .min(-1);
+    v.field("area", area,
+            "random placement and scatter(): where the footprints lie: scatter (the scene's scatter.area) or "
+            "pick_area (the scene's pick area, which the arm reaches)")
+        .choices({"scatter", "pick_area"});
     v.field("chessboard", chessboard, "mount the scene's chessboard on the flange (calibration)");
     v.field("finger_length_m", finger_length_m, "gripper finger length, from the tool point towards the flange")
         .unit("m")
