@@ -17,9 +17,10 @@ name: grasp
 resources:
   world:
     type: sim_world
-    # Four objects scattered over the pick area: cans, a cup, a bottle, a box. `classes: []` and
-    # `count: [20]` put all twenty of the paper's objects out (placement permitting).
-    params: {scene: ../configs/scenes/paper.yaml, placement: random, classes: [1, 2, 4, 8, 20], count: [4], seed: 13}
+    # Five of the paper's twenty objects, drawn at random and scattered over the pick area (the part of
+    # the table the arm reaches; docs/grasp.md). Another seed gives another scene; `count: [n]` another
+    # number of objects (as many as fit, 20 mm apart).
+    params: {scene: ../configs/scenes/paper.yaml, placement: random, area: pick_area, count: [5], seed: 13}
 
 nodes:
   camera:
@@ -57,11 +58,11 @@ nodes:
     inputs: {objects: localiser.objects, robot: robot.state, gripper: gripper.state, ik: ik.result}
     params:
       select: nearest
-      pick_area_m: [0.45, 0.85, 0.15, 0.75]   # the scene's pick area; the bin lies outside it
+      pick_area_m: [0.45, 0.70, 0.15, 0.51]   # the scene's pick area; the bin lies outside it
       max_reach_m: 0.85                       # a top-down grasp farther out is beyond the arm (docs/grasp.md)
       dropoff_xyz_m: [0.30, -0.30, 0.35]      # over the bin
       home_xyz_m: [0.30, 0.20, 0.45]
-      settle_frames: 3
+      settle_frames: 5                        # each object measured on 5 frames, fused (fuse_frames)
       empty_frames: 15
       retries: 0                              # as in the paper: a failed grasp is not retried
       fail_unless_clear: true                 # exit 1 unless every object went into the bin

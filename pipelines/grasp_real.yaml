@@ -46,7 +46,7 @@ nodes:
     params:
       select: highest_score
       min_score: 0.5
-      pick_area_m: [0.45, 0.85, 0.15, 0.75]
+      pick_area_m: [0.45, 0.70, 0.15, 0.51]
       max_reach_m: 0.85
       dropoff_xyz_m: [0.30, -0.30, 0.35]
       home_xyz_m: [0.30, 0.20, 0.45]

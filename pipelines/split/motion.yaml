@@ -14,7 +14,7 @@ resources:
   # The same scene, placement and seed as motion.yaml: both processes start from the same table.
   world:
     type: sim_world
-    params: {scene: ../../configs/scenes/paper.yaml, placement: random, classes: [1, 2, 4, 8, 20], count: [4], seed: 13}
+    params: {scene: ../../configs/scenes/paper.yaml, placement: random, area: pick_area, count: [5], seed: 13}
 
 nodes:
   # Perception frames from the other process, with their original stamps (the sequencer's clock).
@@ -27,7 +27,7 @@ nodes:
     inputs: {objects: objects.localised_objects, robot: robot.state, gripper: gripper.state, ik: ik.result}
     params:
       select: nearest
-      pick_area_m: [0.45, 0.85, 0.15, 0.75]   # the scene's pick area; the bin lies outside it
+      pick_area_m: [0.45, 0.70, 0.15, 0.51]   # the scene's pick area; the bin lies outside it
       max_reach_m: 0.85
       dropoff_xyz_m: [0.30, -0.30, 0.35]      # over the bin
       home_xyz_m: [0.30, 0.20, 0.45]

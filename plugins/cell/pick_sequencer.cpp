@@ -162,10 +162,20 @@ std::optional<PickSequencer::Plan> PickSequencer::plan(const LocalisedObject& o,
     top = o.p_B.z;
   }
   double yaw = 0.0;
-  if (p.align_jaws == "camera_ray" && n > 1e-6) {
+  // The jaws close along the object's own closing direction when the localiser gives one (a box:
+  // across its narrower side), else along the camera's horizontal ray (the depth error then lies
+  // along the closing direction, where the fingers centre the object).
+  double cx = dx, cy = dy;
+  const bool own_axis = p.align_jaws == "object" && std::isfinite(o.grasp_axis_B.x) && std::isfinite(o.grasp_axis_B.y) &&
+                        std::hypot(o.grasp_axis_B.x, o.grasp_axis_B.y) > 1e-6;
+  if (own_axis) {
+    cx = o.grasp_axis_B.x;
+    cy = o.grasp_axis_B.y;
+  }
+  if (p.align_jaws != "fixed" && std::hypot(cx, cy) > 1e-6) {
     const Eigen::Vector3d y0 = to_eigen(tool_orientation_).toRotationMatrix().col(1);
     if (std::hypot(y0.x(), y0.y()) > 1e-6) {
-      yaw = std::atan2(dy, dx) - std::atan2(y0.y(), y0.x());
+      yaw = std::atan2(cy, cx) - std::atan2(y0.y(), y0.x());
       // The jaws are symmetric: the smallest turn that puts them along the ray, in (-90, 90] deg.
       yaw = std::remainder(yaw, std::numbers::pi);
       if (yaw <= -std::numbers::pi / 2) yaw += std::numbers::pi;
@@ -240,8 +250,28 @@ Status PickSequencer::process(Context& ctx) {
     summary(ctx);
     return Status::ok();
   }
+  if (const std::int64_t* scene = ctx.try_get(kScene); scene != nullptr && (!scene_ || *scene != *scene_))
+    new_scene(ctx, *scene, ctx.packet(kScene).timestamp());
   max_seen_ = std::max(max_seen_, ctx.get(kObjects).items.size());
+  if (phase_ == Phase::kIdle && scene_ && now_ < scene_since_) return Status::ok();  // drawn before the scene changed
   return phase_ == Phase::kIdle ? idle(ctx) : step(ctx);
+}
+
+void PickSequencer::new_scene(Context& ctx, std::int64_t scene, Timestamp since) {
+  if (scene_) {
+    log(ctx, LogLevel::kInfo, "scene " + std::to_string(scene) + ": a new scene; " + std::to_string(memory_.size()) +
+                                  " skipped or failed object(s) forgotten");
+  }
+  scene_ = scene;
+  scene_since_ = since;
+  memory_.clear();
+  skip_logged_.clear();
+  history_.clear();
+  retry_.reset();
+  retry_attempt_ = 1;
+  unverified_.reset();
+  idle_frames_ = 0;
+  empty_count_ = 0;
 }
 
 Status PickSequencer::idle(Context& ctx) {
@@ -263,9 +293,12 @@ Status PickSequencer::idle(Context& ctx) {
   };
   if (params_.max_picks > 0 && picks_started_ >= static_cast<std::uint64_t>(params_.max_picks))
     return done("max_picks (" + std::to_string(params_.max_picks) + ") reached", true);
+  const LocalisedObjects& objects = ctx.get(kObjects);
+  if (idle_frames_ == 0) history_.clear();  // frames from before the last pick ended show another scene
+  history_.push_back(objects);
+  if (history_.size() > static_cast<std::size_t>(params_.fuse_frames)) history_.erase(history_.begin());
   if (++idle_frames_ <= params_.settle_frames) return Status::ok();
 
-  const LocalisedObjects& objects = ctx.get(kObjects);
   if (unverified_) {
     // The gripper could not tell whether it held the object: if the camera still sees it where it was,
     // the grasp missed. The pick is corrected to failed (a second result with the same pick number).
@@ -366,8 +399,64 @@ Status PickSequencer::idle(Context& ctx) {
   empty_count_ = 0;
   attempt_ = retry_seen ? retry_attempt_ : 1;
   retry_.reset();
-  begin(ctx, *best, *best_plan);
+  // The plan from the object as the last frames saw it together: one frame's noise does not decide.
+  const LocalisedObject chosen = fused(*best);
+  std::string why;
+  std::optional<Plan> fused_plan = plan(chosen, objects.X_BC, why);
+  begin(ctx, fused_plan ? chosen : *best, fused_plan ? *fused_plan : *best_plan);
   return Status::ok();
+}
+
+LocalisedObject PickSequencer::fused(const LocalisedObject& o) const {
+  if (!finite(o.p_B) || history_.size() < 2) return o;
+  std::vector<double> xs, ys, zs, hs, c2, s2;
+  std::size_t frames = 0;
+  for (const LocalisedObjects& frame : history_) {
+    const LocalisedObject* match = nullptr;
+    double best_d = params_.same_object_m;
+    for (const LocalisedObject& q : frame.items) {
+      if (q.detection.class_id != o.detection.class_id || !has_position(q.quality) || !finite(q.p_B)) continue;
+      const double d = std::hypot(q.p_B.x - o.p_B.x, q.p_B.y - o.p_B.y);
+      if (d <= best_d) {
+        best_d = d;
+        match = &q;
+      }
+    }
+    if (match == nullptr) continue;
+    ++frames;
+    xs.push_back(match->p_B.x);
+    ys.push_back(match->p_B.y);
+    zs.push_back(match->p_B.z);
+    if (std::isfinite(match->height_m)) hs.push_back(match->height_m);
+    if (std::isfinite(match->grasp_axis_B.x) && std::isfinite(match->grasp_axis_B.y)) {
+      const double a = 2.0 * std::atan2(match->grasp_axis_B.y, match->grasp_axis_B.x);  // an axis: angles doubled
+      c2.push_back(std::cos(a));
+      s2.push_back(std::sin(a));
+    }
+  }
+  if (frames < 2) return o;
+  const auto median = [](std::vector<double> v) {
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
+  LocalisedObject f = o;
+  f.p_B = {median(xs), median(ys), median(zs)};
+  if (hs.size() * 2 > frames) f.height_m = median(hs);
+  // A closing direction when most frames gave one and they agree.
+  f.grasp_axis_B = {std::nan(""), std::nan(""), std::nan("")};
+  if (c2.size() * 2 > frames) {
+    double sc = 0.0, ss = 0.0;
+    for (std::size_t k = 0; k < c2.size(); ++k) {
+      sc += c2[k];
+      ss += s2[k];
+    }
+    if (std::hypot(sc, ss) > 0.5 * static_cast<double>(c2.size())) {
+      const double a = 0.5 * std::atan2(ss, sc);
+      f.grasp_axis_B = {std::cos(a), std::sin(a), 0.0};
+    }
+  }
+  return f;
 }
 
 void PickSequencer::begin(Context& ctx, const LocalisedObject& o, const Plan& p) {

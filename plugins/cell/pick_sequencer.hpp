@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pick_result.hpp"
+#include "pipekit/types/pick.hpp"
 #include "pipekit/node.hpp"
 #include "pipekit/types/localisation.hpp"
 #include "pipekit/types/robot.hpp"
@@ -29,12 +29,15 @@ namespace pipekit::cell {
 ///   robot            pipekit/RobotState        latched; acknowledges motions, gives the tool's position
 ///   gripper          pipekit/GripperState      latched; acknowledges gripper commands, tells a hold
 ///   ik               pipekit/MotionResult      latched, optional; the IK's rejections
+///   scene            pipekit/Int64             latched, optional; a new number: the scene was set anew (an
+///                                              experiment's next trial): the skipped and failed objects are
+///                                              forgotten, and perception frames older than it are not used
 /// Outputs:
 ///   tool_target      pipekit/ToolTarget        the motions, to an IK node
 ///   gripper_command  pipekit/GripperCommand    open / close (or an angle for a per-object opening)
 ///   target           pipekit/ToolTarget        the chosen object's grasp pose, label "object N (class)";
 ///                                              id 0 and an empty label when no pick is in progress (a viewer)
-///   picks            cell/PickResult           one per finished attempt (picked, failed, skipped, aborted)
+///   picks            pipekit/PickResult        one per finished attempt (picked, failed, skipped, aborted)
 ///   done             pipekit/Bool              true, once, when the table is clear or max_picks reached
 /// Params (see docs/cell.md for the geometry):
 ///   select               string  highest_score   highest_score | nearest (to the tool) | classes (the order of `classes`)
@@ -45,8 +48,11 @@ namespace pipekit::cell {
 ///   max_reach_m          float   0 [m]           objects farther from the base's z axis are skipped (a top-down
 ///                                                grasp's reach, checked before the IK); 0 = off
 ///   tool_rpy_deg         list    [180, 0, 0]     the tool's orientation (top-down), R = Rz Ry Rx [deg]
-///   align_jaws           string  camera_ray      camera_ray: turn about the vertical so the jaws close along
-///                                                the camera's horizontal ray; fixed: tool_rpy_deg as given
+///   align_jaws           string  object          object: turn about the vertical so the jaws close along the
+///                                                object's closing direction (grasp_axis_B: a box across its
+///                                                narrower side) where the localiser gives one, else along the
+///                                                camera's horizontal ray; camera_ray: always the ray;
+///                                                fixed: tool_rpy_deg as given
 ///   surface_to_axis_m    float   0.0 [m]         the localised point to the object's axis, along the ray
 ///   grasp_rule           string  fraction        fraction (of the height) | below_top (a fixed depth under the top)
 ///   grasp_fraction       float   0.6             the tool point at this fraction of the height
@@ -72,6 +78,8 @@ namespace pipekit::cell {
 ///   motion_timeout_s     float   30 [s]          a motion not acknowledged within this stops the node
 ///   gripper_timeout_s    float   5 [s]           a gripper command likewise
 ///   settle_frames        int     3               frames to wait, idle, before choosing
+///   fuse_frames          int     5               the chosen object's position, height and closing direction are
+///                                                fused (medians) over up to this many of the last idle frames
 ///   empty_frames         int     30              frames with nothing to pick before done; 0 = wait for ever
 ///   max_picks            int     0               done after this many attempts; 0 = no limit
 ///   same_object_m        float   0.05 [m]        a later detection this close (same class) is the same object
@@ -92,7 +100,7 @@ class PickSequencer final : public Node {
     std::vector<double> pick_area_m;
     double max_reach_m = 0.0;
     std::vector<double> tool_rpy_deg{180.0, 0.0, 0.0};
-    std::string align_jaws = "camera_ray";
+    std::string align_jaws = "object";
     double surface_to_axis_m = 0.0;
     std::string grasp_rule = "fraction";
     double grasp_fraction = 0.6;
@@ -117,6 +125,7 @@ class PickSequencer final : public Node {
     double motion_timeout_s = 30.0;
     double gripper_timeout_s = 5.0;
     std::int64_t settle_frames = 3;
+    std::int64_t fuse_frames = 5;
     std::int64_t empty_frames = 30;
     std::int64_t max_picks = 0;
     double same_object_m = 0.05;
@@ -131,8 +140,10 @@ class PickSequencer final : public Node {
       v.field("pick_area_m", pick_area_m, "[x_min, x_max, y_min, y_max] in the base: objects outside are ignored; [] = everywhere").unit("m");
       v.field("max_reach_m", max_reach_m, "objects farther than this from the base's z axis are skipped; 0 = off").unit("m").min(0.0);
       v.field("tool_rpy_deg", tool_rpy_deg, "the tool's orientation, R = Rz(yaw) Ry(pitch) Rx(roll); roll 180 = top-down").unit("deg");
-      v.field("align_jaws", align_jaws, "camera_ray: turn the jaws to close along the camera's horizontal ray; fixed: as given")
-          .choices({"camera_ray", "fixed"});
+      v.field("align_jaws", align_jaws,
+              "object: close the jaws along the object's closing direction where the localiser gives one, else along "
+              "the camera's horizontal ray; camera_ray: always along the ray; fixed: as tool_rpy_deg gives")
+          .choices({"object", "camera_ray", "fixed"});
       v.field("surface_to_axis_m", surface_to_axis_m, "the localised point to the object's axis, along the camera's ray").unit("m").min(0.0).max(0.2);
       v.field("grasp_rule", grasp_rule, "grasp height: a fraction of the object's height, or a depth below its top")
           .choices({"fraction", "below_top"});
@@ -158,6 +169,9 @@ class PickSequencer final : public Node {
       v.field("motion_timeout_s", motion_timeout_s, "a motion not acknowledged within this stops the node").unit("s").min(1e-3);
       v.field("gripper_timeout_s", gripper_timeout_s, "a gripper command not acknowledged within this stops the node").unit("s").min(1e-3);
       v.field("settle_frames", settle_frames, "perception frames to wait, idle, before choosing").min(0);
+      v.field("fuse_frames", fuse_frames,
+              "the chosen object's position, height and closing direction: medians over up to this many of the last idle frames")
+          .range(1, 1000);
       v.field("empty_frames", empty_frames, "frames with nothing left to pick before done; 0 = wait for ever").min(0);
       v.field("max_picks", max_picks, "done after this many attempts; 0 = no limit").min(0);
       v.field("same_object_m", same_object_m, "a detection of the same class this close to a skipped one is that object").unit("m").min(0.0);
@@ -188,6 +202,8 @@ class PickSequencer final : public Node {
   static constexpr auto kRobot = Input<RobotState>{"robot", "the robot's state (acknowledges motions)"}.latched();
   static constexpr auto kGripper = Input<GripperState>{"gripper", "the gripper's state (acknowledges its commands)"}.latched();
   static constexpr auto kIk = Input<MotionResult>{"ik", "an IK node's rejections"}.latched().optional();
+  static constexpr auto kScene =
+      Input<std::int64_t>{"scene", "a new number: the scene was set anew (forget skipped and failed objects)"}.latched().optional();
   static constexpr auto kToolTarget = Output<ToolTarget>{"tool_target", "the motions, to an IK node"};
   static constexpr auto kGripperCommand = Output<GripperCommand>{"gripper_command", "open and close"};
   static constexpr auto kTarget = Output<ToolTarget>{"target", "the chosen object's grasp pose (id 0: none)"};
@@ -200,6 +216,7 @@ class PickSequencer final : public Node {
         .input(kRobot)
         .input(kGripper)
         .input(kIk)
+        .input(kScene)
         .output(kToolTarget)
         .output(kGripperCommand)
         .output(kTarget)
@@ -234,6 +251,8 @@ class PickSequencer final : public Node {
   void log(Context& ctx, LogLevel level, const std::string& message) const;
   void summary(Context& ctx);
   [[nodiscard]] bool remembered(const LocalisedObject& o) const;
+  [[nodiscard]] LocalisedObject fused(const LocalisedObject& o) const;
+  void new_scene(Context& ctx, std::int64_t scene, Timestamp since);
   [[nodiscard]] std::string describe(const LocalisedObject& o) const;
   [[nodiscard]] const char* step_name(StepKind k) const;
   [[nodiscard]] double opening_to_angle(double opening_m) const;
@@ -276,6 +295,9 @@ class PickSequencer final : public Node {
   std::uint64_t frames_ = 0;
   std::vector<PickResult> results_;
   std::vector<std::string> skip_logged_;
+  std::vector<LocalisedObjects> history_;  // the last idle frames (at most fuse_frames), oldest first
+  std::optional<std::int64_t> scene_;  // the last scene number seen on `scene`
+  Timestamp scene_since_;              // perception frames older than this show an earlier scene
 };
 
 }  // namespace pipekit::cell

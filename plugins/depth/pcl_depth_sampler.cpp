@@ -38,6 +38,7 @@ void PclDepthSampler::configure(Config& cfg) {
   o.top_band_mm = p.top_band_mm;
   o.min_top_points = static_cast<int>(p.min_top_points);
   o.extent_percentile = p.extent_percentile;
+  o.min_elongation = p.min_elongation;
   o.ring_px = static_cast<int>(p.ring_px);
   o.ransac_threshold_mm = p.ransac_threshold_mm;
   o.ransac_iterations = static_cast<int>(p.ransac_iterations);

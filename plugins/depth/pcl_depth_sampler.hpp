@@ -42,6 +42,8 @@ namespace pipekit::depth {
 ///   top_band_mm           float   6 [mm]       points this far below the top form the top face
 ///   min_top_points        int     8            fewer top-face points: quality "few points"
 ///   extent_percentile     float   0.05         the top face's extent from this percentile to 1 - it
+///   min_elongation        float   1.15         a top face this many times longer than wide (a box) gives the
+///                                              closing direction across it (grasp_axis_C); a round one none
 ///   ring_px               int     20 [px]      width of the ring around each box: its table points fit the plane (ransac) and give the range offset
 ///   ransac_threshold_mm   float   5 [mm]       table: ransac, inlier distance
 ///   ransac_iterations     int     200          table: ransac
@@ -67,6 +69,7 @@ class PclDepthSampler final : public Node {
     double top_band_mm = 6.0;
     std::int64_t min_top_points = 8;
     double extent_percentile = 0.05;
+    double min_elongation = 1.15;
     std::int64_t ring_px = 20;
     double ransac_threshold_mm = 5.0;
     std::int64_t ransac_iterations = 200;
@@ -91,6 +94,9 @@ class PclDepthSampler final : public Node {
       v.field("top_band_mm", top_band_mm, "points this far below the top are the top face").unit("mm").range(1, 100);
       v.field("min_top_points", min_top_points, "fewer top-face points: quality 'few points'").min(1);
       v.field("extent_percentile", extent_percentile, "the top face's extent from this percentile to 1 - it").range(0, 0.45);
+      v.field("min_elongation", min_elongation,
+              "a top face this many times longer than wide gives the gripper's closing direction across it")
+          .range(1.0, 100.0);
       v.field("ring_px", ring_px, "width of the ring around each box whose table points fit the plane (ransac) and give the range offset")
           .unit("px")
           .range(4, 500);

@@ -799,20 +799,24 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
               u[k] = static_cast<float>(c0 * pts2[k].x() + s0 * pts2[k].y());
               w[k] = static_cast<float>(-s0 * pts2[k].x() + c0 * pts2[k].y());
             }
+            // Which two faces the camera sees depends on the orientation: try each pair of
+            // perpendicular faces (the extremes of the points along u and w).
             t = u;
-            const float face_u = quantile(t, 0.95);
+            const float face_u_hi = quantile(t, 0.95);
+            const float face_u_lo = quantile(t, 0.05);
             t = w;
             const float face_w_hi = quantile(t, 0.95);
             const float face_w_lo = quantile(t, 0.05);
             double best = std::numeric_limits<double>::infinity();
-            for (const float face_w : {face_w_hi, face_w_lo}) {
-              double ss = 0;
-              for (std::size_t k = 0; k < u.size(); ++k) {
-                const double e = std::min(std::fabs(u[k] - face_u), std::fabs(w[k] - face_w));
-                ss += e * e;
+            for (const float face_u : {face_u_hi, face_u_lo})
+              for (const float face_w : {face_w_hi, face_w_lo}) {
+                double ss = 0;
+                for (std::size_t k = 0; k < u.size(); ++k) {
+                  const double e = std::min(std::fabs(u[k] - face_u), std::fabs(w[k] - face_w));
+                  ss += e * e;
+                }
+                best = std::min(best, std::sqrt(ss / static_cast<double>(u.size())));
               }
-              best = std::min(best, std::sqrt(ss / static_cast<double>(u.size())));
-            }
             return best;
           };
           if (pts2.size() >= 10) {
@@ -849,6 +853,61 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
     const double a = v_mid;
     const double bb = l_mid;
     const Eigen::Vector3d e_vd = e_v.cast<double>(), e_ld = e_l.cast<double>();
+    // The closing direction of a parallel gripper, for an elongated object (a box): across its
+    // narrower side. The object's outline in the table plane is the rectangle of least area around
+    // its points (the top face, seen whole from above, and the near sides, exact in x and y), its
+    // extents taken between the 2nd and 98th percentiles so that a stray point does not count: a
+    // search over the orientation, 10 degree steps and then 1 degree about the best.
+    Eigen::Vector3d grasp_axis = Eigen::Vector3d::Constant(kNaN);
+    if (!det.round && top_face.size() >= 10) {
+      std::vector<Eigen::Vector2d> pts2;
+      const std::size_t every = std::max<std::size_t>(1, top_face.size() / 300);
+      for (std::size_t k = 0; k < top_face.size(); k += every) {
+        const Eigen::Vector3f q3 =
+            (*cloud)[static_cast<std::size_t>(members[static_cast<std::size_t>(top_face[k])])].getVector3fMap();
+        pts2.emplace_back(e_v.dot(q3), e_l.dot(q3));
+      }
+      std::vector<float> pu(pts2.size()), pw(pts2.size());
+      auto extents = [&](double th) {
+        const double c0 = std::cos(th), s0 = std::sin(th);
+        for (std::size_t k = 0; k < pts2.size(); ++k) {
+          pu[k] = static_cast<float>(c0 * pts2[k].x() + s0 * pts2[k].y());
+          pw[k] = static_cast<float>(-s0 * pts2[k].x() + c0 * pts2[k].y());
+        }
+        const double hu = quantile(pu, 0.99), hw = quantile(pw, 0.99);
+        return Eigen::Vector2d(hu - quantile(pu, 0.01), hw - quantile(pw, 0.01));
+      };
+      double best_th = 0.0, best_area = std::numeric_limits<double>::infinity();
+      for (int step = 0; step < 9; ++step) {
+        const Eigen::Vector2d e = extents(step * (M_PI / 18.0));
+        if (e.prod() < best_area) {
+          best_area = e.prod();
+          best_th = step * (M_PI / 18.0);
+        }
+      }
+      const double coarse = best_th;
+      for (int step = -9; step <= 9; ++step) {
+        const double th = coarse + step * (M_PI / 180.0);
+        const Eigen::Vector2d e = extents(th);
+        if (e.prod() < best_area) {
+          best_area = e.prod();
+          best_th = th;
+        }
+      }
+      const Eigen::Vector2d e = extents(best_th);
+      const double narrow = e.minCoeff(), wide = e.maxCoeff();
+      det.elongation = narrow > 0 ? wide / narrow : std::numeric_limits<double>::infinity();
+      if (det.elongation >= opt.min_elongation) {
+        const double th = e.x() < e.y() ? best_th : best_th + M_PI / 2;
+        grasp_axis = (std::cos(th) * e_vd + std::sin(th) * e_ld).normalized();
+      } else {
+        // Nearly square as seen: the extent along the view is the one a grazing view shortens (its far
+        // rim is resolved to a depth row), so a box that looks square is longer along the view than it
+        // looks. Close across the view: the face axis nearer the lateral direction.
+        const double th = std::abs(std::sin(best_th)) > std::abs(std::cos(best_th)) ? best_th : best_th + M_PI / 2;
+        grasp_axis = (std::cos(th) * e_vd + std::sin(th) * e_ld).normalized();
+      }
+    }
     const double top_m = top;
     // The grasp point: on the axis, half-way up the object.
     Eigen::Vector3d c = a * e_vd + bb * e_ld + (0.5 * top_m - plane.d) * plane.n;
@@ -859,11 +918,13 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
     if (range > 0 && opt.depth_offset_m != 0.0) c *= (range - opt.depth_offset_m) / range;
     s.p_C = {c.x(), c.y(), c.z()};
     s.top_height_m = top_m;
+    s.grasp_axis_C = {grasp_axis.x(), grasp_axis.y(), grasp_axis.z()};
     if (!c.allFinite()) {
       s.quality = SampleQuality::kNoDepth;
       s.reason = "no finite position from the object's points";
       s.p_C = {kNaN, kNaN, kNaN};
       s.top_height_m = kNaN;
+      s.grasp_axis_C = {kNaN, kNaN, kNaN};
     } else if (det.top_points < opt.min_top_points) {
       s.quality = SampleQuality::kFewPoints;
       s.reason = std::to_string(det.top_points) + " points on the object's top face, fewer than " +

@@ -36,6 +36,7 @@ struct PclSamplingOptions {
   double top_band_mm = 6.0;        ///< points within this below the top form the top face
   int min_top_points = 8;          ///< fewer top-face points: quality "few points"
   double extent_percentile = 0.05; ///< the top face's extent: from this percentile to 1 - it
+  double min_elongation = 1.15;    ///< an object this many times longer than wide gives a closing direction across it
   double rim_quantile = 0.15;      ///< other tops: the rims' extent from this quantile of the columns' rims
   double slice_mm = 8.0;           ///< round objects: the side is fitted in horizontal slices this high
   double max_radius_mm = 120.0;    ///< round objects: a larger fitted radius is not a round object
@@ -60,6 +61,7 @@ struct SampleDetail {
   double circle_rms_mm = 0.0;     ///< the circle fit's residual
   double circle_radius_mm = 0.0;  ///< its median radius
   double corner_rms_mm = 0.0;     ///< the residual of the best fit of a box's corner (two perpendicular faces)
+  double elongation = 0.0;        ///< length over width of the least-area rectangle around its points (not round objects)
   Eigen::Vector3d axis_B = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 

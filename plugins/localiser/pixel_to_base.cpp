@@ -50,6 +50,10 @@ Status PixelToBase::process(Context& ctx) {
       } else {
         p_C *= (range + calibration_.depth_offset_m) / range;
         o.p_B = to_vec3(calibration_.X_BC * p_C);
+        // The closing direction turns with the camera; kept horizontal in the base.
+        Eigen::Vector3d a_B = calibration_.X_BC.linear() * to_eigen(s.grasp_axis_C);
+        a_B.z() = 0.0;
+        if (a_B.allFinite() && a_B.norm() > 1e-6) o.grasp_axis_B = to_vec3(a_B.normalized());
       }
     }
     out.items.push_back(std::move(o));

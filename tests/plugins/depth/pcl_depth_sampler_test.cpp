@@ -279,7 +279,9 @@ TEST(PclDepthSampler, CylinderAndBoxWithNoiseFlyingPixelsHolesAndRangeBias) {
   ASSERT_EQ(r.samples.items.size(), 2U);
   for (const ObjectSample& s : r.samples.items) EXPECT_EQ(s.quality, SampleQuality::kGood) << s.reason;
   expect_on_axis(r.samples.items[0], can(), 1.0);
-  expect_on_axis(r.samples.items[1], tea_box(), 1.0, 0.0, 15.0);
+  // The box's centre across the view is the middle of its top face's extent, which the flying pixels
+  // at its edges fray: 2.5 mm. (The noisy simulated cell's figure, over many frames: docs/accuracy.md.)
+  expect_on_axis(r.samples.items[1], tea_box(), 2.5, 0.0, 15.0);
   EXPECT_GT(r.samples.items[0].points, 100);
 }
 
@@ -503,6 +505,36 @@ TEST(PclDepthSampler, SimulatedCellAccuracyOnAFewObjects) {
   const SampleError centre = sample_error(render_cell(1, 1, 3), "center_depth_sampler", "{}");
   ASSERT_TRUE(centre.has_position);
   EXPECT_GT(centre.dx_mm, 15.0);
+}
+
+}  // namespace
+}  // namespace pipekit::depth::test
+
+namespace pipekit::depth::test {
+namespace {
+
+// The closing direction of a box: across its narrower side, whatever its yaw; none for a can.
+TEST(PclDepthSampler, ABoxGivesTheClosingDirectionAcrossItsNarrowerSide) {
+  double worst_deg = 0.0;
+  for (int yaw_deg = -180; yaw_deg < 180; yaw_deg += 15) {
+    Solid box = tea_box();
+    box.axis_B = {0.52, 0.30};
+    box.yaw_rad = yaw_deg * M_PI / 180.0;
+    const Scene sc = render({box, can()}, kKinectNoise);
+    const Outcome r = run(detections(sc.boxes), sc.depth, "{calibration: " + calib() + "}");
+    ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+    const ObjectSample& s = r.samples.items.at(0);
+    ASSERT_TRUE(std::isfinite(s.grasp_axis_C.x)) << "yaw " << yaw_deg;
+    const Eigen::Vector3d a_B = X_BC().linear() * to_eigen(s.grasp_axis_C);
+    EXPECT_NEAR(a_B.z(), 0.0, 1e-6) << "horizontal";
+    // The box's narrow side is along its own y axis.
+    const Eigen::Vector2d across(-std::sin(box.yaw_rad), std::cos(box.yaw_rad));
+    const double off_deg = std::acos(std::min(1.0, std::abs(across.dot(a_B.head<2>().normalized())))) * 180.0 / M_PI;
+    EXPECT_LT(off_deg, 6.0) << "yaw " << yaw_deg;
+    worst_deg = std::max(worst_deg, off_deg);
+    EXPECT_FALSE(std::isfinite(r.samples.items.at(1).grasp_axis_C.x)) << "a can has no preferred direction";
+  }
+  EXPECT_LT(worst_deg, 6.0);
 }
 
 }  // namespace

@@ -45,6 +45,11 @@ struct ObjectSample {
   int points = 0;               ///< depth points the measurement used
   SampleQuality quality = SampleQuality::kNoDepth;
   std::string reason;           ///< why it is not kGood
+  /// The direction a parallel gripper should close along, when the object's shape says (a box: across
+  /// its narrower side), a horizontal unit vector in the camera frame; NaN when it does not matter
+  /// (a round object) or the sampler cannot tell. The sign is arbitrary.
+  Vec3 grasp_axis_C{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+                    std::numeric_limits<double>::quiet_NaN()};
 };
 
 struct ObjectSamples {
@@ -60,6 +65,9 @@ struct LocalisedObject {
   int points = 0;
   SampleQuality quality = SampleQuality::kNoDepth;
   std::string reason;
+  /// The sample's grasp_axis_C in the base: a horizontal unit vector, or NaN (no preferred direction).
+  Vec3 grasp_axis_B{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+                    std::numeric_limits<double>::quiet_NaN()};
 };
 
 struct LocalisedObjects {

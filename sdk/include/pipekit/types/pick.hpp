@@ -1,6 +1,7 @@
 #pragma once
-// The result of one pick attempt, as pick_sequencer emits it on its `picks` port: what an experiment
-// node counts (picked / failed / skipped, why, how long), without parsing log lines.
+// The result of one pick attempt, as a pick sequencer (plugin cell: pick_sequencer) emits it on its
+// `picks` port: what an experiment node counts (picked / failed / skipped, why, how long), without
+// parsing log lines.
 
 #include <cstdint>
 #include <limits>
@@ -9,7 +10,7 @@
 #include "pipekit/type.hpp"
 #include "pipekit/types/geometry.hpp"
 
-namespace pipekit::cell {
+namespace pipekit {
 
 enum class PickOutcome : std::uint8_t {
   kPicked,   ///< grasped, carried to the drop-off and released
@@ -46,6 +47,6 @@ struct PickResult {
   [[nodiscard]] double cycle_s() const { return finished_s - started_s; }
 };
 
-}  // namespace pipekit::cell
+}  // namespace pipekit
 
-PIPEKIT_PAYLOAD_TYPE(pipekit::cell::PickResult, "cell/PickResult")
+PIPEKIT_PAYLOAD_TYPE(pipekit::PickResult, "pipekit/PickResult")
