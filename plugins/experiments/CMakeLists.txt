@@ -1,6 +1,8 @@
 # The experiments plugin: the paper's experiments as pipeline nodes. gt_detections (the oracle
 # detector), localisation_protocol (drives the simulated world through the localisation experiment's
-# trials) and localisation_eval (errors, CSV, Markdown report and the Fig. 10 plot).
+# trials) and localisation_eval (errors, CSV, Markdown report and the Fig. 10 plot); grasp_protocol
+# (the grasping experiment's trials, run by the whole cell; it reads the grasp regions and the objects'
+# footprints from the world's scene file, hence pipekit::sim_world).
 # OpenCV's imgcodecs (the PNG encoder) pulls in many shared libraries; the plugin cache opens this
 # library only for pipelines that use its nodes.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -14,7 +16,12 @@ pipekit_add_plugin(experiments
     localisation_eval.cpp
     localisation_report.cpp
     fig10_plot.cpp
+    grasp_eval.cpp
+    grasp_report.cpp
+    grasp_plot.cpp
+    grasp_protocol.cpp
   LIBRARIES
+    pipekit::sim_world
     Eigen3::Eigen
     opencv_core
     opencv_imgproc

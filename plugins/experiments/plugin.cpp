@@ -1,5 +1,7 @@
 #include "pipekit/plugin.hpp"
 
+#include "grasp_eval.hpp"
+#include "grasp_protocol.hpp"
 #include "gt_detections.hpp"
 #include "localisation_eval.hpp"
 #include "localisation_protocol.hpp"
@@ -9,4 +11,6 @@ PIPEKIT_PLUGIN("experiments", "The paper's experiments: oracle detector, localis
   registrar.add_node<GtDetections>("gt_detections");
   registrar.add_node<LocalisationProtocol>("localisation_protocol");
   registrar.add_node<LocalisationEval>("localisation_eval");
+  registrar.add_node<GraspProtocol>("grasp_protocol");
+  registrar.add_node<GraspEval>("grasp_eval");
 }

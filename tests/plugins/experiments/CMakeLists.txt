@@ -8,7 +8,8 @@ include(GoogleTest)
 add_executable(test_plugin_experiments
   gt_detections_test.cpp
   localisation_protocol_test.cpp
-  localisation_eval_test.cpp)
+  localisation_eval_test.cpp
+  grasp_eval_test.cpp)
 target_link_libraries(test_plugin_experiments PRIVATE
   GTest::gmock
   GTest::gtest_main
@@ -16,4 +17,10 @@ target_link_libraries(test_plugin_experiments PRIVATE
   opencv_core
   opencv_imgcodecs)
 add_dependencies(test_plugin_experiments pipekit_experiments)
+# grasp_eval's plain-data functions (per region, per object, the Wilson interval) are tested directly.
+target_sources(test_plugin_experiments PRIVATE
+  ${PROJECT_SOURCE_DIR}/plugins/experiments/grasp_report.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/experiments/localisation_report.cpp)
+target_include_directories(test_plugin_experiments PRIVATE ${PROJECT_SOURCE_DIR}/plugins/experiments)
+target_compile_definitions(test_plugin_experiments PRIVATE PIPEKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_plugin_experiments)

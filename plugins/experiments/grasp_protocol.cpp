@@ -1,0 +1,288 @@
+#include "grasp_protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "geometry_util.hpp"
+#include "pipekit/sim/scene.hpp"
+#include "random.hpp"
+
+namespace pipekit::experiments {
+namespace {
+
+constexpr double kPoseTolM = 1e-6;
+
+bool at_xy(const Pose& p, double x, double y) {
+  return std::abs(p.position_m.x - x) <= kPoseTolM && std::abs(p.position_m.y - y) <= kPoseTolM;
+}
+
+std::string mm(double v_m) {
+  const long r = std::lround(v_m * 10000.0);  // 0.1 mm
+  std::string s = std::to_string(r / 10) + "." + std::to_string(std::abs(r % 10));
+  if (r < 0 && r / 10 == 0) s = "-" + s;
+  return s;
+}
+
+}  // namespace
+
+void GraspProtocol::configure(Config& cfg) {
+  params_ = cfg.params<Params>();
+  world_ = cfg.resource(kWorld);
+  if (params_.park_xy_m.size() != 2 || !std::isfinite(params_.park_xy_m[0]) || !std::isfinite(params_.park_xy_m[1]))
+    cfg.fail("park_xy_m", "needs two finite numbers, x and y [m]");
+
+  const std::shared_ptr<const sim::WorldSnapshot> snap = world_->snapshot();
+  if (snap->scene_file.empty())
+    cfg.fail("world", "the world does not name its scene file: the grasp regions are read from it");
+  const sim::SceneLoad load = sim::load_scene(snap->scene_file);
+  if (!load.scene) {
+    const std::string why = load.errors.empty() ? std::string("unreadable") : load.errors.front().str();
+    cfg.fail("world", "cannot read the world's scene file " + snap->scene_file + ": " + why);
+  }
+  const sim::Scene& scene = *load.scene;
+  const auto n_regions = static_cast<std::int64_t>(scene.grasp_regions.size());
+  if (n_regions == 0) cfg.fail("regions", "the scene " + snap->scene_file + " has no grasp_regions");
+  std::vector<std::int64_t> regions = params_.regions;
+  if (regions.empty())
+    for (std::int64_t r = 1; r <= n_regions; ++r) regions.push_back(r);
+  std::set<std::int64_t> seen_regions;
+  for (std::int64_t r : regions) {
+    if (r < 1 || r > n_regions)
+      cfg.fail("regions", "region " + std::to_string(r) + " is not one of 1 ... " + std::to_string(n_regions) +
+                              " (the grasp_regions of " + snap->scene_file + ")");
+    if (!seen_regions.insert(r).second) cfg.fail("regions", "region " + std::to_string(r) + " is listed twice");
+  }
+
+  std::set<int> classes;
+  for (const sim::ObjectState& o : snap->objects) {
+    classes.insert(o.class_id);
+    all_ids_.push_back(o.id);
+  }
+  std::vector<std::int64_t> objects = params_.objects;
+  if (objects.empty()) objects.assign(classes.begin(), classes.end());
+  if (objects.empty())
+    cfg.fail("objects", "the world holds no objects: the scene's placement must put them in the world");
+  std::string have;
+  for (int c : classes) have += (have.empty() ? "" : ", ") + std::to_string(c);
+  std::set<std::int64_t> seen;
+  for (std::int64_t k : objects) {
+    if (!seen.insert(k).second) cfg.fail("objects", "class " + std::to_string(k) + " is listed twice");
+    if (classes.count(static_cast<int>(k)) == 0)
+      cfg.fail("objects", "class " + std::to_string(k) + " is not in the world (it holds classes " + have +
+                              "); give the world a placement that holds every class the protocol places, such as "
+                              "the paper scene's default");
+  }
+  for (std::size_t i = 0; i < all_ids_.size(); ++i) {
+    Pose p;
+    p.position_m = {params_.park_xy_m[0], params_.park_xy_m[1] + params_.park_spacing_m * static_cast<double>(i), 0.0};
+    park_.push_back(p);
+  }
+
+  for (std::int64_t k : objects) {
+    const sim::ObjectState* obj = nullptr;
+    for (const sim::ObjectState& o : snap->objects)
+      if (o.class_id == k) {
+        obj = &o;
+        break;
+      }
+    const sim::ObjectClass* cls = scene.catalogue.find(static_cast<int>(k));
+    if (cls == nullptr || std::abs(cls->height_m - obj->height_m) > 1e-9)
+      cfg.fail("objects", "class " + std::to_string(k) + " of the world is not the one of its scene file's catalogue (" +
+                              snap->scene_file + "): the protocol places objects by the scene file's footprints");
+    for (std::int64_t r : regions)
+      for (std::int64_t j = 1; j <= params_.repeats; ++j) {
+        sim::PlacementSpec spec;
+        spec.mode = sim::PlacementMode::kGraspRegion;
+        spec.object = static_cast<int>(k);
+        spec.region = static_cast<int>(r);
+        spec.seed = splitmix64(splitmix64(splitmix64(static_cast<std::uint64_t>(params_.seed)) ^ static_cast<std::uint64_t>(k)) ^
+                               static_cast<std::uint64_t>(r)) ^
+                    static_cast<std::uint64_t>(j);
+        const sim::PlaceResult placed = sim::place(scene, spec, scene.scatter);
+        if (!placed.ok() || placed.objects.size() != 1)
+          cfg.fail("regions", "cannot place class " + std::to_string(k) + " in region " + std::to_string(r) + ": " + placed.error);
+        Planned t;
+        t.class_id = static_cast<int>(k);
+        t.object_id = obj->id;
+        t.region = static_cast<int>(r);
+        t.repeat = static_cast<int>(j);
+        t.seed = spec.seed;
+        t.x_m = placed.objects[0].x_m;
+        t.y_m = placed.objects[0].y_m;
+        t.yaw_rad = placed.objects[0].yaw_rad;
+        trials_.push_back(t);
+      }
+  }
+}
+
+std::string GraspProtocol::trial_text(std::size_t i) const {
+  const Planned& t = trials_[i];
+  return "trial " + std::to_string(i + 1) + " of " + std::to_string(trials_.size()) + " (class " + std::to_string(t.class_id) +
+         " in region " + std::to_string(t.region) + ", grasp " + std::to_string(t.repeat) + ", at " + xy_text(t.x_m, t.y_m) +
+         " yaw " + std::to_string(static_cast<int>(std::lround(t.yaw_rad * 180.0 / 3.141592653589793))) + " deg)";
+}
+
+void GraspProtocol::set_trial(Context& ctx) {
+  const Planned& t = trials_[current_];
+  // Park everything else first, place the trial's object last (upright, free, out of the bin).
+  for (std::size_t i = 0; i < all_ids_.size(); ++i)
+    if (all_ids_[i] != t.object_id) world_->place_object(all_ids_[i], park_[i]);
+  Pose X_BO;
+  X_BO.position_m = {t.x_m, t.y_m, 0.0};
+  X_BO.orientation = yaw_quat(t.yaw_rad);
+  world_->place_object(t.object_id, X_BO);
+  shown_ = false;
+  chosen_ = false;
+  frames_in_trial_ = 0;
+  frames_since_set_ = 0;
+  stale_in_a_row_ = 0;
+  ctx.log(LogLevel::kInfo, trial_text(current_));
+}
+
+Status GraspProtocol::start(Context& ctx) {
+  set_trial(ctx);
+  return Status::ok();
+}
+
+GraspTrial GraspProtocol::record() const {
+  const Planned& p = trials_[current_];
+  GraspTrial t;
+  t.trial = current_ + 1;
+  t.trials = trials_.size();
+  t.class_id = p.class_id;
+  t.object_id = p.object_id;
+  t.region = p.region;
+  t.repeat = p.repeat;
+  t.seed = p.seed;
+  t.x_m = p.x_m;
+  t.y_m = p.y_m;
+  t.yaw_rad = p.yaw_rad;
+  t.frames = static_cast<std::uint64_t>(frames_in_trial_);
+  const std::shared_ptr<const sim::WorldSnapshot> snap = world_->snapshot();
+  for (const sim::ObjectState& o : snap->objects)
+    if (o.id == p.object_id) {
+      t.label = o.label;
+      t.true_height_m = o.height_m;
+      t.in_bin = o.in_bin;
+      t.knocked_over = o.knocked_over;
+    }
+  return t;
+}
+
+Status GraspProtocol::end_trial(Context& ctx, GraspTrial t) {
+  const std::string head = trial_text(current_) + ": " + to_string(t.verdict);
+  ctx.log(t.verdict == GraspVerdict::kSuccess ? LogLevel::kInfo : LogLevel::kWarning,
+          t.reason.empty() ? head : head + ": " + t.reason);
+  ctx.emit(kTrials, std::move(t));
+  if (++current_ == trials_.size()) {
+    done_ = true;
+    ctx.log(LogLevel::kInfo, "all " + std::to_string(trials_.size()) + " trials run");
+    return Status::end_of_stream();  // ends the run: every node drains and finishes
+  }
+  set_trial(ctx);
+  return Status::ok();
+}
+
+Status GraspProtocol::on_frame(Context& ctx, const GroundTruth& gt) {
+  const Planned& t = trials_[current_];
+  ++frames_since_set_;
+  if (frames_since_set_ > params_.max_trial_frames)
+    return Status::error(trial_text(current_) + " has not ended after " + std::to_string(params_.max_trial_frames) +
+                         " frames (max_trial_frames): the sequencer neither finished a pick nor stayed idle");
+  if (const ToolTarget* target = ctx.try_get(kTarget); target != nullptr && target->id != 0) chosen_ = true;
+  if (!shown_) {
+    const GroundTruthObject* subject = nullptr;
+    bool others_parked = true;
+    for (const GroundTruthObject& o : gt.objects) {
+      if (o.id == t.object_id) {
+        subject = &o;
+        continue;
+      }
+      const auto it = std::find(all_ids_.begin(), all_ids_.end(), o.id);
+      const bool parked = it != all_ids_.end() && at_xy(o.X_BO, park_[static_cast<std::size_t>(it - all_ids_.begin())].position_m.x,
+                                                        park_[static_cast<std::size_t>(it - all_ids_.begin())].position_m.y);
+      if (!parked) {
+        others_parked = false;
+      } else if (o.visible_fraction > 0.0) {
+        return Status::error("frame " + std::to_string(gt.frame) + ": parked object " + std::to_string(o.id) + " (" +
+                             o.label + ") is in view (visible fraction " + std::to_string(o.visible_fraction) +
+                             "): set park_xy_m to a place the camera cannot see");
+      }
+    }
+    if (subject == nullptr || !others_parked || !at_xy(subject->X_BO, t.x_m, t.y_m)) {
+      if (++stale_in_a_row_ > params_.max_stale_frames)
+        return Status::error(std::to_string(stale_in_a_row_) + " frames in a row do not show " + trial_text(current_) +
+                             ": the camera must render the same world resource the protocol sets");
+      return Status::ok();
+    }
+    shown_ = true;
+    ctx.emit(kScene, static_cast<std::int64_t>(current_ + 1));  // stamped with this frame's time
+  }
+  ++frames_in_trial_;
+  const ToolTarget* target = ctx.try_get(kTarget);
+  const bool busy = target != nullptr && target->id != 0;
+  if (!busy && frames_in_trial_ >= params_.choose_frames) {
+    GraspTrial r = record();
+    r.verdict = GraspVerdict::kNotDetected;
+    r.reason = chosen_ ? "the sequencer chose nothing it reported on within " + std::to_string(params_.choose_frames) + " frames"
+                       : "not chosen within " + std::to_string(params_.choose_frames) +
+                             " frames: the detector or the localiser did not give the sequencer the object";
+    return end_trial(ctx, std::move(r));
+  }
+  return Status::ok();
+}
+
+Status GraspProtocol::on_pick(Context& ctx, const PickResult& p) {
+  if (p.pick <= last_pick_) return Status::ok();  // a correction of an earlier pick, or a repeat
+  last_pick_ = p.pick;
+  if (!shown_) {
+    ctx.log(LogLevel::kWarning, "pick " + std::to_string(p.pick) + " (" + p.label + ", " + to_string(p.outcome) +
+                                    ") ended before the camera showed " + trial_text(current_) + ": not counted");
+    return Status::ok();
+  }
+  GraspTrial r = record();
+  r.pick_outcome = to_string(p.outcome);
+  r.step = p.step;
+  r.height_m = p.height_m;
+  if (std::isfinite(p.p_B.x) && std::isfinite(p.p_B.y)) {
+    r.localised_x_m = p.p_B.x;
+    r.localised_y_m = p.p_B.y;
+    r.error_xy_mm = std::hypot(p.p_B.x - r.x_m, p.p_B.y - r.y_m) * 1000.0;
+  }
+  if (p.outcome == PickOutcome::kPicked || p.outcome == PickOutcome::kFailed) r.cycle_s = p.cycle_s();
+  const std::string seen_as =
+      p.label == r.label ? std::string() : " (detected as " + (p.label.empty() ? std::string("?") : p.label) + ")";
+  if (r.in_bin) {
+    r.verdict = GraspVerdict::kSuccess;
+  } else if (p.outcome == PickOutcome::kSkipped) {
+    r.verdict = GraspVerdict::kSkipped;
+    r.reason = p.reason + seen_as;
+  } else {
+    r.verdict = GraspVerdict::kFailed;
+    if (p.outcome == PickOutcome::kPicked) {
+      r.reason = std::string("released, but not in the bin") + (r.knocked_over ? " (it fell over)" : "") + seen_as;
+    } else {
+      r.reason = p.reason + seen_as;
+      if (std::isfinite(r.error_xy_mm)) r.reason += "; localised " + mm(r.error_xy_mm / 1000.0) + " mm from its axis";
+    }
+  }
+  return end_trial(ctx, std::move(r));
+}
+
+Status GraspProtocol::process(Context& ctx) {
+  if (ctx.has(kGroundTruth)) ++frames_seen_;
+  if (done_) return Status::ok();  // packets still in flight after the last trial
+  if (const PickResult* p = ctx.try_get(kPicks); p != nullptr) return on_pick(ctx, *p);
+  if (const GroundTruth* gt = ctx.try_get(kGroundTruth); gt != nullptr) return on_frame(ctx, *gt);
+  return Status::ok();
+}
+
+Status GraspProtocol::end_of_stream(Context&) {
+  if (done_) return Status::ok();
+  return Status::error("the camera stopped after " + std::to_string(frames_seen_) + " frames, in " + trial_text(current_) +
+                       ": let the camera run until the protocol ends the run (frames: 0)");
+}
+
+}  // namespace pipekit::experiments
