@@ -192,6 +192,7 @@ struct RtNode final : Context {
   // Stats (written by the running invocation only).
   std::uint64_t n_out = 0, sync_drops = 0, errors = 0, invocations = 0;
   Histogram hist;
+  Histogram age_hist;
 
   // Context.
   [[nodiscard]] Timestamp now() const override { return Timestamp(ex->now_ns()); }
@@ -212,6 +213,7 @@ struct RtNode final : Context {
   }
   void emit_packet(std::size_t output, Packet&& p) override {
     ++n_out;
+    if (ex->options.timing) age_hist.record(ex->now_ns() - p.timestamp().ns);
     auto& cs = consumers[output];
     if (cs.empty()) return;
     for (std::size_t i = 0; i + 1 < cs.size(); ++i) ex->deliver(*cs[i].node, cs[i].input, Packet(p));
@@ -884,6 +886,7 @@ std::vector<NodeStats> Executor::stats() const {
     s.errors = n->errors;
     s.invocations = n->invocations;
     s.process_ns = n->hist;
+    s.output_age_ns = n->age_hist;
     out.push_back(std::move(s));
   }
   return out;

@@ -43,6 +43,10 @@ struct NodeStats {
   std::uint64_t errors = 0;
   std::uint64_t invocations = 0;
   Histogram process_ns;
+  /// Age of each packet the node emitted: the run's clock at emission minus the packet's timestamp,
+  /// which a node inherits from the packets that triggered it, so that it counts from the source's
+  /// frame (the latency since capture). Recorded with timing; virtual time in a deterministic run.
+  Histogram output_age_ns;
 };
 
 struct RunResult {

@@ -160,13 +160,16 @@ std::string stats_table(const std::vector<NodeStats>& stats, bool timing) {
     tw = std::max(tw, s.type.size());
   }
   std::string o = fmt::format("{:<{}}  {:<{}}  {:>10}  {:>10}  {:>8}  {:>7}", "node", w, "type", tw, "in", "out", "drops", "errors");
-  if (timing) o += fmt::format("  {:>9}  {:>9}", "p50", "p99");
+  if (timing) o += fmt::format("  {:>9}  {:>9}  {:>9}  {:>9}", "p50", "p99", "age p50", "age p99");
   o += "\n";
   for (const NodeStats& s : stats) {
     o += fmt::format("{:<{}}  {:<{}}  {:>10}  {:>10}  {:>8}  {:>7}", s.id, w, s.type, tw, s.packets_in, s.packets_out, s.drops,
                      s.errors);
     if (timing)
-      o += fmt::format("  {:>9}  {:>9}", duration_text(s.process_ns.quantile(0.5)), duration_text(s.process_ns.quantile(0.99)));
+      o += fmt::format("  {:>9}  {:>9}  {:>9}  {:>9}", duration_text(s.process_ns.quantile(0.5)),
+                       duration_text(s.process_ns.quantile(0.99)),
+                       s.output_age_ns.count() > 0 ? duration_text(s.output_age_ns.quantile(0.5)) : std::string("-"),
+                       s.output_age_ns.count() > 0 ? duration_text(s.output_age_ns.quantile(0.99)) : std::string("-"));
     o += "\n";
   }
   return o;

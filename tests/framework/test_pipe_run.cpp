@@ -37,6 +37,10 @@ TEST(PipeRun, RunsAChainAndPrintsStats) {
   EXPECT_EQ(p.status, 0) << p.output;
   EXPECT_THAT(p.output, HasSubstr("node  type"));
   EXPECT_THAT(p.output, ::testing::ContainsRegex("p1 +passthrough +1000 +1000 +0 +0"));
+  // The age of what a node emitted, since its source's frame; a sink emits nothing ("-").
+  EXPECT_THAT(p.output, HasSubstr("age p50    age p99"));
+  EXPECT_THAT(p.output, ::testing::ContainsRegex("p1 +passthrough +1000 +1000 +0 +0( +[0-9.]+[num]?s){4}\n"));
+  EXPECT_THAT(p.output, ::testing::ContainsRegex("sink +null_sink +1000 +0 +0 +0( +[0-9.]+[num]?s){2} +- +-\n"));
 }
 
 TEST(PipeRun, ValidateChecksWithoutRunning) {
