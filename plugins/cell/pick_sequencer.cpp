@@ -452,7 +452,15 @@ LocalisedObject PickSequencer::fused(const LocalisedObject& o) const {
       ss += s2[k];
     }
     if (std::hypot(sc, ss) > 0.5 * static_cast<double>(c2.size())) {
-      const double a = 0.5 * std::atan2(ss, sc);
+      // Once more without the frames more than 15 degrees off the mean (an outlying frame).
+      const double mean2 = std::atan2(ss, sc);
+      double rc = 0.0, rs = 0.0;
+      for (std::size_t k = 0; k < c2.size(); ++k)
+        if (c2[k] * std::cos(mean2) + s2[k] * std::sin(mean2) >= std::cos(2.0 * 15.0 * std::numbers::pi / 180.0)) {
+          rc += c2[k];
+          rs += s2[k];
+        }
+      const double a = 0.5 * (std::hypot(rc, rs) > 0.0 ? std::atan2(rs, rc) : mean2);
       f.grasp_axis_B = {std::cos(a), std::sin(a), 0.0};
     }
   }

@@ -79,7 +79,8 @@ namespace pipekit::cell {
 ///   gripper_timeout_s    float   5 [s]           a gripper command likewise
 ///   settle_frames        int     3               frames to wait, idle, before choosing
 ///   fuse_frames          int     5               the chosen object's position, height and closing direction are
-///                                                fused (medians) over up to this many of the last idle frames
+///                                                fused over up to this many of the last idle frames (medians;
+///                                                the direction: the mean axis of the frames within 15 deg of it)
 ///   empty_frames         int     30              frames with nothing to pick before done; 0 = wait for ever
 ///   max_picks            int     0               done after this many attempts; 0 = no limit
 ///   same_object_m        float   0.05 [m]        a later detection this close (same class) is the same object

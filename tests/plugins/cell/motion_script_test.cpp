@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "harness_util.hpp"
 #include "pipekit/testing/harness.hpp"
 #include "pipekit/types/robot.hpp"
 
@@ -14,37 +15,10 @@ namespace pipekit::cell::test {
 namespace {
 
 using ::testing::HasSubstr;
-using pipekit::testing::HarnessOptions;
 using pipekit::testing::NodeHarness;
-
-constexpr std::int64_t kMs = 1'000'000;
-
-HarnessOptions options() {
-  HarnessOptions o;
-  o.latched_inputs = {"robot", "gripper", "ik"};
-  return o;
-}
 
 void ticks(NodeHarness& h, int count, std::int64_t period_ms = 10) {
   for (int i = 0; i < count; ++i) h.push("tick", std::int64_t{i}, Timestamp(i * period_ms * kMs));
-}
-
-RobotState robot_ack(std::uint64_t id, MotionOutcome outcome, std::string message = {}) {
-  RobotState s;
-  s.joints_rad.assign(6, 0.0);
-  s.connected = s.motors_on = true;
-  s.last_id = id;
-  s.last_outcome = outcome;
-  s.message = std::move(message);
-  return s;
-}
-
-GripperState gripper_ack(std::uint64_t id, MotionOutcome outcome, GripperHold hold = GripperHold::kUnknown) {
-  GripperState g;
-  g.last_id = id;
-  g.last_outcome = outcome;
-  g.hold = hold;
-  return g;
 }
 
 TEST(MotionScript, IssuesEachStepOnlyAfterThePreviousWasAcknowledged) {

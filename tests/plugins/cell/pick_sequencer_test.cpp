@@ -4,32 +4,25 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "pick_result.hpp"
+#include "harness_util.hpp"
 #include "pipekit/testing/harness.hpp"
 #include "pipekit/types/localisation.hpp"
+#include "pipekit/types/pick.hpp"
 #include "pipekit/types/robot.hpp"
 
 namespace pipekit::cell::test {
 namespace {
 
 using ::testing::HasSubstr;
-using pipekit::testing::HarnessOptions;
 using pipekit::testing::NodeHarness;
-
-constexpr std::int64_t kMs = 1'000'000;
-
-HarnessOptions options() {
-  HarnessOptions o;
-  o.latched_inputs = {"robot", "gripper", "ik"};
-  return o;
-}
-
-Timestamp at_ms(std::int64_t ms) { return Timestamp(ms * kMs); }
 
 LocalisedObject object(int class_id, const std::string& label, float score, Vec3 p_B, double height_m = std::nan("")) {
   LocalisedObject o;
@@ -56,43 +49,88 @@ void frames(NodeHarness& h, std::int64_t from_ms, std::int64_t to_ms, const Loca
   for (std::int64_t t = from_ms; t < to_ms; t += 10) h.push("objects", f, at_ms(t));
 }
 
+/// The robot's state: its tool at (0.30, 0.20, 0.45) (the home position), last command `id`.
 RobotState robot(std::uint64_t id, MotionOutcome outcome, std::string message = {}) {
-  RobotState s;
-  s.joints_rad.assign(6, 0.0);
-  s.connected = s.motors_on = true;
+  RobotState s = robot_ack(id, outcome, std::move(message));
   s.X_BT.position_m = {0.30, 0.20, 0.45};
-  s.last_id = id;
-  s.last_outcome = outcome;
-  s.message = std::move(message);
   return s;
-}
-
-GripperState gripper(std::uint64_t id, MotionOutcome outcome, GripperHold hold = GripperHold::kEmpty, std::string message = {}) {
-  GripperState g;
-  g.last_id = id;
-  g.last_outcome = outcome;
-  g.hold = hold;
-  g.held_object_id = hold == GripperHold::kHolding ? 7 : -1;
-  g.message = std::move(message);
-  return g;
 }
 
 /// The initial states (before any command), at t = 0.
 void initial(NodeHarness& h) {
   h.push("robot", robot(0, MotionOutcome::kNone), at_ms(0));
-  h.push("gripper", gripper(0, MotionOutcome::kNone), at_ms(0));
+  h.push("gripper", gripper_ack(0, MotionOutcome::kNone, GripperHold::kEmpty), at_ms(0));
 }
 
-/// Acknowledges the eight steps of one pick: commands first_id ... first_id + 7, the first sent at
-/// `t0_ms`, each acknowledged 5 ms after it was sent (so each is seen by the next frame).
-void acknowledge_pick(NodeHarness& h, std::uint64_t first_id, std::int64_t t0_ms, GripperHold hold = GripperHold::kHolding) {
-  for (std::uint64_t k = 0; k < 8; ++k) {
-    const std::uint64_t id = first_id + k;
-    const Timestamp t = at_ms(t0_ms + static_cast<std::int64_t>(k) * 10 + 5);
-    if (k == 1 || k == 6) h.push("gripper", gripper(id, MotionOutcome::kDone, GripperHold::kEmpty), t);
-    else if (k == 3) h.push("gripper", gripper(id, MotionOutcome::kDone, hold, hold == GripperHold::kHolding ? "holding object 7" : ""), t);
-    else h.push("robot", robot(id, MotionOutcome::kDone), t);
+/// How the robot and the gripper answer one pick's commands (acknowledge_pick()). The sequencer sends
+/// them in this order, with ids counting up from first_id:
+///   grasp holding (or kUnknown): approach, open, descend, grasp, lift, carry, release, home;
+///   grasp on nothing (kEmpty):   approach, open, descend, grasp, reopen, retreat, home.
+/// The approach is sent at t0_ms, and each command is answered 5 ms after it was sent, so the next
+/// 10 ms frame sees the answer and sends the next command: command k (from 0) is answered at
+/// t0_ms + 10 k + 5.
+struct PickAcks {
+  std::uint64_t first_id = 1;
+  std::int64_t t0_ms = 0;
+  GripperHold hold = GripperHold::kHolding;  ///< what the gripper reports when the jaws have closed
+  /// The gripper's message with the grasp; unset: "holding object 7" when holding, none otherwise.
+  std::optional<std::string> grasp_message;
+  /// This step ("descend", "release", ...) is answered with `outcome` and `message` instead of done.
+  /// After a rejected approach nothing more is answered (the object is skipped), after a rejected
+  /// descent the arm's way home; after any other refusal or failure nothing (the sequencer stops).
+  std::string refuse;
+  MotionOutcome outcome = MotionOutcome::kRejected;
+  std::string message;
+  /// Answer only the steps before this one ("grasp": approach, open and descend): it is never answered.
+  std::string until;
+};
+
+/// Pushes the answers to one pick's commands (see PickAcks), e.g. acknowledge_pick(h, {.first_id = 8,
+/// .t0_ms = 80}) or acknowledge_pick(h, {.hold = GripperHold::kEmpty, .grasp_message = "no object"}).
+void acknowledge_pick(NodeHarness& h, const PickAcks& p = {}) {
+  struct Step {
+    const char* name;
+    bool gripper;
+  };
+  const bool miss = p.hold == GripperHold::kEmpty;
+  const std::vector<Step> steps =
+      miss ? std::vector<Step>{{"approach", false}, {"open", true}, {"descend", false}, {"grasp", true}, {"reopen", true},
+                               {"retreat", false}, {"home", false}}
+           : std::vector<Step>{{"approach", false}, {"open", true}, {"descend", false}, {"grasp", true}, {"lift", false},
+                               {"carry", false}, {"release", true}, {"home", false}};
+  auto known = [&](const std::string& name) {
+    for (const Step& s : steps)
+      if (name == s.name) return true;
+    return false;
+  };
+  if (!p.refuse.empty() && !known(p.refuse)) throw std::invalid_argument("acknowledge_pick: no step '" + p.refuse + "' in this pick");
+  if (!p.until.empty() && !known(p.until)) throw std::invalid_argument("acknowledge_pick: no step '" + p.until + "' in this pick");
+  const std::string grasp_message = p.grasp_message.value_or(p.hold == GripperHold::kHolding ? "holding object 7" : "");
+  GripperHold jaws = GripperHold::kEmpty;  // what the gripper holds between its commands
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const Step& step = steps[k];
+    if (step.name == p.until) return;
+    const std::uint64_t id = p.first_id + k;
+    const Timestamp t = at_ms(p.t0_ms + static_cast<std::int64_t>(k) * 10 + 5);
+    const std::string name = step.name;
+    if (name == p.refuse) {
+      if (step.gripper) h.push("gripper", gripper_ack(id, p.outcome, jaws, p.message), t);
+      else h.push("robot", robot(id, p.outcome, p.message), t);
+      // A rejected descent sends the arm home (the next command); anything else ends the pick's commands.
+      if (name == "descend" && p.outcome == MotionOutcome::kRejected)
+        h.push("robot", robot(id + 1, MotionOutcome::kDone), at_ms(p.t0_ms + static_cast<std::int64_t>(k + 1) * 10 + 5));
+      return;
+    }
+    if (name == "grasp") jaws = p.hold;
+    else if (name == "open" || name == "reopen" || name == "release") jaws = GripperHold::kEmpty;
+    if (!step.gripper) h.push("robot", robot(id, MotionOutcome::kDone), t);
+    else h.push("gripper", gripper_ack(id, MotionOutcome::kDone, jaws, name == "grasp" ? grasp_message : ""), t);
   }
+}
+
+/// A whole pick answered, the grasp reporting `hold` (the shape most tests need).
+void acknowledge_pick(NodeHarness& h, std::uint64_t first_id, std::int64_t t0_ms, GripperHold hold = GripperHold::kHolding) {
+  acknowledge_pick(h, PickAcks{.first_id = first_id, .t0_ms = t0_ms, .hold = hold});
 }
 
 double z_axis_down(const ToolTarget& t) {
@@ -192,8 +230,7 @@ TEST(PickSequencer, GraspHeightRules) {
     NodeHarness h("pick_sequencer", "{" + kBase + (c.params.empty() ? "" : ", " + c.params) + "}", options());
     initial(h);
     frames(h, 0, 30, frame({c.o}));
-    h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
-    h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
+    acknowledge_pick(h, {.until = "descend"});
     ASSERT_TRUE(h.run().is_ok());
     const auto tool = h.values<ToolTarget>("tool_target");
     ASSERT_EQ(tool.size(), 2U) << c.params;
@@ -239,6 +276,72 @@ TEST(PickSequencer, OffsetsTheGraspToTheAxisAndTurnsTheJawsAlongTheCameraRay) {
   const Vec3 jaw = jaw_axis(tool[0]);
   EXPECT_NEAR(std::abs(jaw.x), 1.0, 1e-9) << "the jaws close along the ray";
   EXPECT_NEAR(z_axis_down(tool[0]), -1.0, 1e-9);
+}
+
+// align_jaws: object (the default): a box's closing direction from the localiser decides, not the
+// camera's ray; an object without one is closed along the ray.
+TEST(PickSequencer, ClosesTheJawsAlongTheObjectsOwnClosingDirection) {
+  NodeHarness h("pick_sequencer", "{settle_frames: 0}", options());
+  initial(h);
+  auto box = object(10, "juice_box", 0.9F, {0.60, 0.30, 0.07}, 0.1465);
+  box.grasp_axis_B = {std::cos(0.5), std::sin(0.5), 0.0};
+  frames(h, 0, 10, frame({box}));
+  ASSERT_TRUE(h.run().is_ok());
+  const auto tool = h.values<ToolTarget>("tool_target");
+  ASSERT_EQ(tool.size(), 1U);
+  const Vec3 jaw = jaw_axis(tool[0]);
+  EXPECT_NEAR(std::abs(jaw.x * std::cos(0.5) + jaw.y * std::sin(0.5)), 1.0, 1e-9) << "along grasp_axis_B";
+
+  NodeHarness ray("pick_sequencer", "{settle_frames: 0, align_jaws: camera_ray}", options());
+  initial(ray);
+  frames(ray, 0, 10, frame({box}));
+  ASSERT_TRUE(ray.run().is_ok());
+  const Vec3 r = jaw_axis(ray.values<ToolTarget>("tool_target").at(0));
+  const double dx = 0.60 - 1.75, dy = 0.30 - 0.45;
+  EXPECT_NEAR(std::abs(r.x * dx + r.y * dy) / std::hypot(dx, dy), 1.0, 1e-9) << "camera_ray ignores grasp_axis_B";
+}
+
+// The chosen object is measured on the last fuse_frames idle frames: medians of the position and
+// height, the closing direction by the frames that agree; one outlying frame does not move the plan.
+TEST(PickSequencer, FusesTheChosenObjectOverTheLastFrames) {
+  NodeHarness h("pick_sequencer", "{settle_frames: 4, fuse_frames: 5, align_jaws: object}", options());
+  initial(h);
+  const double xs[5] = {0.601, 0.598, 0.640, 0.600, 0.602};  // the third frame is off by 4 cm
+  const double yaws[5] = {0.50, 0.52, 1.40, 0.48, std::nan("")};
+  for (int i = 0; i < 5; ++i) {
+    auto box = object(10, "juice_box", 0.9F, {xs[i], 0.30, 0.07}, i == 2 ? 0.20 : 0.1465);
+    if (std::isfinite(yaws[i])) box.grasp_axis_B = {std::cos(yaws[i]), std::sin(yaws[i]), 0.0};
+    h.push("objects", frame({box}), at_ms(10 * i));
+  }
+  ASSERT_TRUE(h.run().is_ok());
+  const auto tool = h.values<ToolTarget>("tool_target");
+  ASSERT_EQ(tool.size(), 1U);
+  EXPECT_EQ(h.outputs("tool_target")[0].timestamp(), at_ms(40));
+  const auto targets = h.values<ToolTarget>("target");
+  ASSERT_FALSE(targets.empty());
+  EXPECT_NEAR(targets[0].X_BT.position_m.x, 0.601, 1e-12) << "the median of the five frames";
+  const Vec3 jaw = jaw_axis(tool[0]);
+  const double along = std::atan2(jaw.y, jaw.x);
+  EXPECT_NEAR(std::abs(std::cos(along - 0.50)), 1.0, 2e-3) << "the agreeing frames' direction (~0.50 rad)";
+}
+
+// A new number on `scene` (an experiment's next trial): the object skipped before is forgotten, and
+// perception frames stamped before the number are not used.
+TEST(PickSequencer, ANewSceneForgetsWhatWasSkippedAndIgnoresOlderFrames) {
+  pipekit::testing::HarnessOptions o = options();
+  o.latched_inputs.push_back("scene");
+  NodeHarness h("pick_sequencer", "{settle_frames: 0, empty_frames: 0, max_reach_m: 0.85}", o);
+  initial(h);
+  const auto far = object(1, "pepsi_can", 0.9F, {0.80, 0.40, 0.06}, 0.1155);  // 0.894 m out: skipped
+  frames(h, 0, 30, frame({far}));
+  h.push("scene", std::int64_t{2}, at_ms(55));
+  frames(h, 30, 90, frame({far}));  // 30 ... 50 ms are older than the scene: not used
+  ASSERT_TRUE(h.run().is_ok());
+  const auto picks = h.values<PickResult>("picks");
+  ASSERT_EQ(picks.size(), 2U) << "skipped once per scene";
+  EXPECT_EQ(picks[0].outcome, PickOutcome::kSkipped);
+  EXPECT_EQ(picks[1].outcome, PickOutcome::kSkipped);
+  EXPECT_NEAR(picks[1].started_s, 0.06, 1e-9) << "on the first frame not older than the scene";
 }
 
 TEST(PickSequencer, AFlaggedLocalisationIsSkippedWithItsReasonAndNeverSent) {
@@ -291,11 +394,9 @@ TEST(PickSequencer, ARejectedDescentSendsTheArmHomeAndSkipsTheObject) {
   NodeHarness h("pick_sequencer", "{" + kBase + "}", options());
   initial(h);
   frames(h, 0, 100, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
-  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
-  h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
-  h.push("robot", robot(3, MotionOutcome::kRejected, "the tool point is 0.0100 m above the table at the target; at least 0.0200 m is required"),
-         at_ms(25));
-  h.push("robot", robot(4, MotionOutcome::kDone), at_ms(35));
+  acknowledge_pick(h, {.refuse = "descend",
+                       .outcome = MotionOutcome::kRejected,
+                       .message = "the tool point is 0.0100 m above the table at the target; at least 0.0200 m is required"});
   ASSERT_TRUE(h.run().is_ok());
   const auto tool = h.values<ToolTarget>("tool_target");
   ASSERT_EQ(tool.size(), 3U);
@@ -314,15 +415,8 @@ TEST(PickSequencer, AGraspOnNothingFailsWithTheReasonAndIsNotRetried) {
   initial(h);
   const auto can = object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155);
   frames(h, 0, 200, frame({can}));  // perception still sees it where it was
-  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
-  h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
-  h.push("robot", robot(3, MotionOutcome::kDone), at_ms(25));
-  h.push("gripper", gripper(4, MotionOutcome::kDone, GripperHold::kEmpty,
-                            "object 1 (pepsi_can) is knocked over: put it back upright before grasping it"),
-         at_ms(35));
-  h.push("gripper", gripper(5, MotionOutcome::kDone), at_ms(45));  // reopen
-  h.push("robot", robot(6, MotionOutcome::kDone), at_ms(55));      // retreat
-  h.push("robot", robot(7, MotionOutcome::kDone), at_ms(65));      // home
+  acknowledge_pick(h, {.hold = GripperHold::kEmpty,
+                       .grasp_message = "object 1 (pepsi_can) is knocked over: put it back upright before grasping it"});
   ASSERT_TRUE(h.run().is_ok());
   const auto grip = h.values<GripperCommand>("gripper_command");
   ASSERT_EQ(grip.size(), 3U);
@@ -357,13 +451,7 @@ TEST(PickSequencer, FailUnlessClearMakesAFailedPickAnErrorEvenWhenTheTableEndsCl
   initial(h);
   frames(h, 0, 70, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
   frames(h, 70, 300, frame({}));
-  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
-  h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
-  h.push("robot", robot(3, MotionOutcome::kDone), at_ms(25));
-  h.push("gripper", gripper(4, MotionOutcome::kDone, GripperHold::kEmpty, "no object between the jaws"), at_ms(35));
-  h.push("gripper", gripper(5, MotionOutcome::kDone), at_ms(45));  // reopen
-  h.push("robot", robot(6, MotionOutcome::kDone), at_ms(55));      // retreat
-  h.push("robot", robot(7, MotionOutcome::kDone), at_ms(65));      // home
+  acknowledge_pick(h, {.hold = GripperHold::kEmpty, .grasp_message = "no object between the jaws"});
   const Status s = h.run();
   ASSERT_FALSE(s.is_ok());
   EXPECT_THAT(s.message(), HasSubstr("1 pick(s) failed or skipped, although the table is clear (nothing to pick for 3 frames) "
@@ -394,14 +482,8 @@ TEST(PickSequencer, RetriesAFailedGraspWhenAsked) {
   const auto can = object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155);
   frames(h, 0, 160, frame({can}));
   frames(h, 160, 250, frame({}));
-  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
-  h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
-  h.push("robot", robot(3, MotionOutcome::kDone), at_ms(25));
-  h.push("gripper", gripper(4, MotionOutcome::kDone, GripperHold::kEmpty, "no object between the jaws"), at_ms(35));
-  h.push("gripper", gripper(5, MotionOutcome::kDone), at_ms(45));
-  h.push("robot", robot(6, MotionOutcome::kDone), at_ms(55));
-  h.push("robot", robot(7, MotionOutcome::kDone), at_ms(65));
-  acknowledge_pick(h, 8, 80);  // the second attempt, chosen at 80 ms
+  acknowledge_pick(h, {.hold = GripperHold::kEmpty, .grasp_message = "no object between the jaws"});  // commands 1 ... 7
+  acknowledge_pick(h, {.first_id = 8, .t0_ms = 80});  // the second attempt, chosen at 80 ms
   ASSERT_TRUE(h.run().is_ok());
   const auto picks = h.values<PickResult>("picks");
   ASSERT_EQ(picks.size(), 2U);
@@ -415,10 +497,9 @@ TEST(PickSequencer, ARobotFailureStopsTheSequencerWithNothingMoreSent) {
   NodeHarness h("pick_sequencer", "{" + kBase + "}", options());
   initial(h);
   frames(h, 0, 100, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
-  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
-  h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
-  h.push("robot", robot(3, MotionOutcome::kFailed, "lost the connection to the controller: reconnecting failed after 3 attempt(s)"),
-         at_ms(25));
+  acknowledge_pick(h, {.refuse = "descend",
+                       .outcome = MotionOutcome::kFailed,
+                       .message = "lost the connection to the controller: reconnecting failed after 3 attempt(s)"});
   const Status s = h.run();
   ASSERT_FALSE(s.is_ok());
   EXPECT_THAT(s.message(), HasSubstr("step 'descend' (command 3) of pick 1, pepsi_can: failed by the robot: lost the connection to the "
@@ -443,9 +524,7 @@ TEST(PickSequencer, AGripperThatDoesNotAnswerStopsTheSequencer) {
   NodeHarness h("pick_sequencer", "{" + kBase + ", gripper_timeout_s: 0.05}", options());
   initial(h);
   frames(h, 0, 200, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
-  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
-  h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
-  h.push("robot", robot(3, MotionOutcome::kDone), at_ms(25));
+  acknowledge_pick(h, {.until = "grasp"});
   const Status s = h.run();  // the close (command 4, sent at 30 ms) is never answered
   ASSERT_FALSE(s.is_ok());
   EXPECT_THAT(s.message(), HasSubstr("step 'grasp' (command 4) of pick 1, pepsi_can: not acknowledged by the gripper within 0.050 s; "
@@ -458,13 +537,7 @@ TEST(PickSequencer, AGripperFailureAfterTheGraspStopsItWithTheObjectHeld) {
   NodeHarness h("pick_sequencer", "{" + kBase + "}", options());
   initial(h);
   frames(h, 0, 200, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
-  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
-  h.push("gripper", gripper(2, MotionOutcome::kDone), at_ms(15));
-  h.push("robot", robot(3, MotionOutcome::kDone), at_ms(25));
-  h.push("gripper", gripper(4, MotionOutcome::kDone, GripperHold::kHolding), at_ms(35));
-  h.push("robot", robot(5, MotionOutcome::kDone), at_ms(45));
-  h.push("robot", robot(6, MotionOutcome::kDone), at_ms(55));
-  h.push("gripper", gripper(7, MotionOutcome::kFailed, GripperHold::kHolding, "device hung up"), at_ms(65));
+  acknowledge_pick(h, {.grasp_message = "", .refuse = "release", .outcome = MotionOutcome::kFailed, .message = "device hung up"});
   const Status s = h.run();
   ASSERT_FALSE(s.is_ok());
   EXPECT_THAT(s.message(), HasSubstr("step 'release' (command 7) of pick 1, pepsi_can: failed by the gripper: device hung up; the "
@@ -529,7 +602,7 @@ TEST(PickSequencer, AnOpeningPerClassBecomesAServoAngle) {
   NodeHarness h("pick_sequencer", "{" + kBase + ", class_info: {pepsi_can: {opening_m: 0.09}}}", options());
   initial(h);
   frames(h, 0, 20, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
-  h.push("robot", robot(1, MotionOutcome::kDone), at_ms(5));
+  acknowledge_pick(h, {.until = "open"});
   ASSERT_TRUE(h.run().is_ok());
   const auto grip = h.values<GripperCommand>("gripper_command");
   ASSERT_EQ(grip.size(), 1U);

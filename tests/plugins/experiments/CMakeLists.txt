@@ -1,6 +1,6 @@
 # Tests of the experiments plugin through the SDK harness: the oracle detector, the localisation
-# protocol (against a fake world that records what the node does to it) and the evaluation (known
-# answers, the files it writes, the thresholds that fail a run).
+# and grasping protocols (against fake worlds that record what the nodes do to them) and the
+# evaluations (known answers, the files they write, the thresholds that fail a run).
 find_package(GTest REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 include(GoogleTest)
@@ -9,11 +9,13 @@ add_executable(test_plugin_experiments
   gt_detections_test.cpp
   localisation_protocol_test.cpp
   localisation_eval_test.cpp
-  grasp_eval_test.cpp)
+  grasp_eval_test.cpp
+  grasp_protocol_test.cpp)
 target_link_libraries(test_plugin_experiments PRIVATE
   GTest::gmock
   GTest::gtest_main
   pipekit::pipekit
+  pipekit::sim_world
   opencv_core
   opencv_imgcodecs)
 add_dependencies(test_plugin_experiments pipekit_experiments)

@@ -1,0 +1,155 @@
+// grasp_protocol against a world that records what the node does to it: the trials it plans from
+// the scene file (every placement inside its region, the other objects parked), and its errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "grasp_trial.hpp"
+#include "pipekit/error.hpp"
+#include "pipekit/sim/scene.hpp"
+#include "pipekit/sim/world.hpp"
+#include "pipekit/testing/harness.hpp"
+#include "pipekit/types/vision.hpp"
+
+namespace pipekit::experiments::test {
+namespace {
+
+using pipekit::testing::NodeHarness;
+using ::testing::HasSubstr;
+
+const std::string kScene = std::string(PIPEKIT_SOURCE_DIR) + "/configs/scenes/paper.yaml";
+
+/// The paper scene's 20 objects (ids 100 + class), heights from its catalogue, as the sim world holds
+/// them; records every place_object().
+class SceneWorld final : public sim::World {
+ public:
+  explicit SceneWorld(std::string scene_file = kScene) {
+    auto s = std::make_shared<sim::WorldSnapshot>();
+    s->scene_file = std::move(scene_file);
+    const sim::SceneLoad load = sim::load_scene(kScene);
+    for (int k = 1; k <= 20; ++k) {
+      sim::ObjectState o;
+      o.id = 100 + k;
+      o.class_id = k;
+      o.label = load.scene->catalogue.find(k)->label;
+      o.height_m = load.scene->catalogue.find(k)->height_m;
+      s->objects.push_back(o);
+    }
+    snap_ = s;
+  }
+  std::shared_ptr<const sim::WorldSnapshot> snapshot() const override {
+    std::lock_guard l(m_);
+    return snap_;
+  }
+  void set_arm(const sim::ArmState&) override {}
+  void set_jaws(const sim::JawState&) override {}
+  sim::GraspOutcome grasp(double) override { return {}; }
+  int release() override { return -1; }
+  bool place_object(int id, const Pose& X_BO) override {
+    std::lock_guard l(m_);
+    auto s = std::make_shared<sim::WorldSnapshot>(*snap_);
+    for (auto& o : s->objects)
+      if (o.id == id) {
+        o.X_BO = X_BO;
+        placed.emplace_back(id, X_BO);
+        snap_ = s;
+        return true;
+      }
+    return false;
+  }
+  bool scatter(std::uint64_t, std::string*) override { return false; }
+
+  std::vector<std::pair<int, Pose>> placed;
+
+ private:
+  mutable std::mutex m_;
+  std::shared_ptr<const sim::WorldSnapshot> snap_;
+};
+
+std::string config_error(const std::string& params, std::shared_ptr<SceneWorld> world = std::make_shared<SceneWorld>()) {
+  try {
+    NodeHarness h("grasp_protocol", params);
+    h.provide<sim::World>("world", world);
+    const Status s = h.run();
+    return s.is_ok() ? std::string() : s.message();
+  } catch (const Error& e) {
+    return e.what();
+  }
+}
+
+TEST(GraspProtocol, PlacesTheFirstTrialInsideItsRegionAndParksTheRest) {
+  auto world = std::make_shared<SceneWorld>();
+  NodeHarness h("grasp_protocol", "{objects: [12, 3], regions: [6, 1], repeats: 2}");
+  h.provide<sim::World>("world", world);
+  // No camera frames: the first trial is set at start, and the run ends in it with the reason.
+  const Status s = h.run();
+  EXPECT_THAT(s.message(), HasSubstr("the camera stopped after 0 frames, in trial 1 of 8 (class 12 in region 6, grasp 1"));
+  ASSERT_EQ(world->placed.size(), 20U);  // 19 parked, then the trial's object
+  for (std::size_t i = 0; i + 1 < world->placed.size(); ++i) {
+    EXPECT_NE(world->placed[i].first, 112);
+    EXPECT_DOUBLE_EQ(world->placed[i].second.position_m.x, -2.0);
+  }
+  EXPECT_EQ(world->placed.back().first, 112);
+  // The tea box's footprint (0.08 x 0.05 m at its yaw) lies inside region 6: x 0.575 ... 0.70, y 0.39 ... 0.51.
+  const Pose& p = world->placed.back().second;
+  const double yaw = 2.0 * std::atan2(p.orientation.z, p.orientation.w);
+  const double hx = 0.5 * (0.08 * std::abs(std::cos(yaw)) + 0.05 * std::abs(std::sin(yaw)));
+  const double hy = 0.5 * (0.08 * std::abs(std::sin(yaw)) + 0.05 * std::abs(std::cos(yaw)));
+  EXPECT_GE(p.position_m.x - hx, 0.575 - 1e-9);
+  EXPECT_LE(p.position_m.x + hx, 0.70 + 1e-9);
+  EXPECT_GE(p.position_m.y - hy, 0.39 - 1e-9);
+  EXPECT_LE(p.position_m.y + hy, 0.51 + 1e-9);
+  EXPECT_TRUE(h.values<GraspTrial>("trials").empty());
+}
+
+TEST(GraspProtocol, TheSameSeedGivesTheSameTrialsAndAnotherSeedOthers) {
+  auto pose_of = [](const std::string& params) {
+    auto world = std::make_shared<SceneWorld>();
+    NodeHarness h("grasp_protocol", params);
+    h.provide<sim::World>("world", world);
+    (void)h.run();
+    return world->placed.back().second.position_m;
+  };
+  const Vec3 a = pose_of("{objects: [1], regions: [3], seed: 4}");
+  const Vec3 b = pose_of("{objects: [1], regions: [3], seed: 4}");
+  const Vec3 c = pose_of("{objects: [1], regions: [3], seed: 5}");
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_NE(a.x, c.x);
+}
+
+TEST(GraspProtocol, FailsWhenTheCameraNeverShowsTheTrial) {
+  auto world = std::make_shared<SceneWorld>();
+  NodeHarness h("grasp_protocol", "{objects: [1], regions: [1], repeats: 1, max_stale_frames: 3}");
+  h.provide<sim::World>("world", world);
+  GroundTruth g;  // the object where it was, not where the trial put it
+  GroundTruthObject o;
+  o.id = 101;
+  o.class_id = 1;
+  o.X_BO.position_m = {0.3, 0.3, 0.0};
+  g.objects.push_back(o);
+  for (int i = 0; i < 5; ++i) h.push("ground_truth", g, Timestamp(1000 * (i + 1)));
+  EXPECT_THAT(h.run().message(), HasSubstr("4 frames in a row do not show trial 1 of 1 (class 1 in region 1, grasp 1"));
+}
+
+TEST(GraspProtocol, RejectsWhatItCannotRun) {
+  EXPECT_THAT(config_error("{regions: [7]}"),
+              HasSubstr("parameter 'regions': region 7 is not one of 1 ... 6 (the grasp_regions of " + kScene + ")"));
+  EXPECT_THAT(config_error("{regions: [2, 2]}"), HasSubstr("parameter 'regions': region 2 is listed twice"));
+  EXPECT_THAT(config_error("{objects: [3, 3]}"), HasSubstr("parameter 'objects': class 3 is listed twice"));
+  EXPECT_THAT(config_error("{objects: [21]}"), HasSubstr("parameter 'objects': class 21 is not in the world"));
+  EXPECT_THAT(config_error("{park_xy_m: [1]}"), HasSubstr("parameter 'park_xy_m': needs two finite numbers"));
+  EXPECT_THAT(config_error("{repeats: 0}"), HasSubstr("repeats"));
+  EXPECT_THAT(config_error("{}", std::make_shared<SceneWorld>("")),
+              HasSubstr("the world does not name its scene file: the grasp regions are read from it"));
+  EXPECT_THAT(config_error("{}", std::make_shared<SceneWorld>("/nonexistent/scene.yaml")),
+              HasSubstr("cannot read the world's scene file /nonexistent/scene.yaml"));
+}
+
+}  // namespace
+}  // namespace pipekit::experiments::test
