@@ -157,6 +157,89 @@ inline void fill_rect(float u, float v, float hu, float hv, float z, std::uint16
   }
 }
 
+/// A depth pixel as a point of the colour camera (ColourProjection::project).
+struct ColourPoint {
+  float x_mm, y_mm;  ///< p_C [mm]
+  float z_mm;        ///< p_C [mm]; 0: no point (see ColourProjection::project)
+  float u_px, v_px;  ///< the colour pixel p_C projects to, with the colour distortion [px, centres at integers]
+};
+
+/// The per-pixel projection of register_depth() and project(): one depth reading along its undistorted
+/// ray, moved into the colour camera's frame and projected with the colour camera's distortion. The
+/// constants are gathered once per call; project() is inline and branch-free so that the loops calling
+/// it are vectorised.
+struct ColourProjection {
+  float unit_mm;                                      ///< [mm] per depth count
+  float z_min_mm, z_max_mm;                           ///< depth readings outside are no point
+  float fx, fy, cx, cy;                               ///< colour intrinsics [px]
+  float k1, k2, p1, p2, k3;                           ///< colour distortion (Brown-Conrady)
+  float r00, r01, r02, r10, r11, r12, r20, r21, r22;  ///< R_CD
+  float tx_mm, ty_mm, tz_mm;                          ///< t_CD [mm]
+  float r2_max;                                       ///< undistorted squared radius beyond which there is no point
+  float u_min_px, u_max_px, v_min_px, v_max_px;       ///< kept: u_min <= u < u_max, v_min <= v < v_max [px]
+
+  /// `R` (R_CD, row-major) and `t_mm` as DepthRegistration holds them; the colour image window is half-open.
+  ColourProjection(const RgbdCameraInfo& info, const float (&R)[9], const float (&t_mm)[3], float r2_max_in,
+                   const RegistrationOptions& options, float u_min, float u_max, float v_min, float v_max)
+      : unit_mm(static_cast<float>(info.depth_unit_m * 1000.0)),
+        z_min_mm(static_cast<float>(options.min_depth_mm)),
+        z_max_mm(static_cast<float>(options.max_depth_mm)),
+        fx(static_cast<float>(info.color.fx)),
+        fy(static_cast<float>(info.color.fy)),
+        cx(static_cast<float>(info.color.cx)),
+        cy(static_cast<float>(info.color.cy)),
+        k1(static_cast<float>(info.color.distortion[0])),
+        k2(static_cast<float>(info.color.distortion[1])),
+        p1(static_cast<float>(info.color.distortion[2])),
+        p2(static_cast<float>(info.color.distortion[3])),
+        k3(static_cast<float>(info.color.distortion[4])),
+        r00(R[0]), r01(R[1]), r02(R[2]), r10(R[3]), r11(R[4]), r12(R[5]), r20(R[6]), r21(R[7]), r22(R[8]),
+        tx_mm(t_mm[0]), ty_mm(t_mm[1]), tz_mm(t_mm[2]),
+        r2_max(r2_max_in),
+        u_min_px(u_min), u_max_px(u_max), v_min_px(v_min), v_max_px(v_max) {}
+
+  /// The depth reading `counts` (of info.depth_unit_m) along the depth ray (ray_x, ray_y) = (x/z, y/z).
+  /// z_mm = 0: no point (no return, out of range, behind the colour camera or outside its window).
+  [[nodiscard]] ColourPoint project(float ray_x, float ray_y, std::uint16_t counts) const {
+    const float dmm = static_cast<float>(counts) * unit_mm;
+    const float X = ray_x * dmm, Y = ray_y * dmm, Z = dmm;
+    const float xc = r00 * X + r01 * Y + r02 * Z + tx_mm;
+    const float yc = r10 * X + r11 * Y + r12 * Z + ty_mm;
+    const float zc = r20 * X + r21 * Y + r22 * Z + tz_mm;
+    const float iz = 1.0F / std::max(zc, 1e-3F);  // no branches here: the calling loops are vectorised
+    const float a = xc * iz, b = yc * iz;
+    const float r2 = a * a + b * b;
+    const float radial = 1.0F + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const float ad = a * radial + 2.0F * p1 * a * b + p2 * (r2 + 2.0F * a * a);
+    const float bd = b * radial + p1 * (r2 + 2.0F * b * b) + 2.0F * p2 * a * b;
+    const float u = fx * ad + cx;
+    const float v = fy * bd + cy;
+    // NaN (a ray that could not be computed) fails every comparison.
+    const bool valid = static_cast<bool>(static_cast<int>(dmm >= z_min_mm) & static_cast<int>(dmm <= z_max_mm) &
+                                         static_cast<int>(dmm > 0.0F) & static_cast<int>(zc > 1e-3F) &
+                                         static_cast<int>(r2 <= r2_max) & static_cast<int>(u >= u_min_px) &
+                                         static_cast<int>(u < u_max_px) & static_cast<int>(v >= v_min_px) &
+                                         static_cast<int>(v < v_max_px));
+    return {xc, yc, valid ? zc : 0.0F, u, v};
+  }
+};
+
+/// One row of DepthRegistration::project(): depth pixels x0 <= x < x1 to the colour camera. The arrays
+/// are distinct (restrict): without that promise the compiler needs more run-time overlap checks for
+/// the eight arrays than it makes (--param vect-max-version-for-alias-checks), and leaves the loop scalar.
+void project_row(const ColourProjection& proj, const std::uint16_t* __restrict src, const float* __restrict rx,
+                 const float* __restrict ry, float* __restrict xo, float* __restrict yo, float* __restrict zo,
+                 float* __restrict uo, float* __restrict vo, int x0, int x1) {
+  for (int x = x0; x < x1; ++x) {
+    const ColourPoint p = proj.project(rx[x], ry[x], src[x]);
+    xo[x] = p.x_mm;
+    yo[x] = p.y_mm;
+    zo[x] = p.z_mm;
+    uo[x] = p.u_px;
+    vo[x] = p.v_px;
+  }
+}
+
 }  // namespace
 
 std::string check_cameras(const RgbdCameraInfo& info) {
@@ -306,21 +389,13 @@ void DepthRegistration::register_depth(const Image& depth, const RegistrationOpt
   if (out.width != cw || out.height != ch || out.format != PixelFormat::kGray16)
     throw std::logic_error("DepthRegistration::register_depth: output is not the colour camera's gray16 image");
 
-  // 1. Every depth pixel to the colour camera: (u, v, z_C); z_C = 0 where there is no point.
-  const float unit_mm = static_cast<float>(info_.depth_unit_m * 1000.0);
-  const float zmin = static_cast<float>(options.min_depth_mm);
-  const float zmax = static_cast<float>(options.max_depth_mm);
-  const float fx = static_cast<float>(ccam.fx), fy = static_cast<float>(ccam.fy);
-  const float cx = static_cast<float>(ccam.cx), cy = static_cast<float>(ccam.cy);
-  const float k1 = static_cast<float>(ccam.distortion[0]), k2 = static_cast<float>(ccam.distortion[1]);
-  const float p1 = static_cast<float>(ccam.distortion[2]), p2 = static_cast<float>(ccam.distortion[3]);
-  const float k3 = static_cast<float>(ccam.distortion[4]);
-  const float r00 = R_[0], r01 = R_[1], r02 = R_[2], r10 = R_[3], r11 = R_[4], r12 = R_[5], r20 = R_[6],
-              r21 = R_[7], r22 = R_[8];
-  const float tx = t_mm_[0], ty = t_mm_[1], tz = t_mm_[2];
-  const float r2max = r2_max_;
-  const float umin = -kMaxSpanPx, umax = static_cast<float>(cw) + kMaxSpanPx;
-  const float vmin = -kMaxSpanPx, vmax = static_cast<float>(ch) + kMaxSpanPx;
+  // 1. Every depth pixel to the colour camera: (u, v, z_C); z_C = 0 where there is no point. Points
+  // up to kMaxSpanPx outside the colour image are kept, -kMaxSpanPx < u < width + kMaxSpanPx (and so
+  // for v): their triangles and footprints can reach into it. The window's lower bound is inclusive,
+  // hence the float just above -kMaxSpanPx.
+  const float below_margin = std::nextafter(-kMaxSpanPx, 0.0F);
+  const ColourProjection proj(info_, R_, t_mm_, r2_max_, options, below_margin, static_cast<float>(cw) + kMaxSpanPx,
+                              below_margin, static_cast<float>(ch) + kMaxSpanPx);
   for (int y = 0; y < h; ++y) {
     const auto* src = reinterpret_cast<const std::uint16_t*>(depth.row(y));
     const std::size_t base = static_cast<std::size_t>(y) * w;
@@ -330,28 +405,10 @@ void DepthRegistration::register_depth(const Image& depth, const RegistrationOpt
     float* vo = v_.data() + base;
     float* zo = z_.data() + base;
     for (int x = 0; x < w; ++x) {
-      const float dmm = static_cast<float>(src[x]) * unit_mm;
-      const float X = rx[x] * dmm, Y = ry[x] * dmm, Z = dmm;
-      const float xc = r00 * X + r01 * Y + r02 * Z + tx;
-      const float yc = r10 * X + r11 * Y + r12 * Z + ty;
-      const float zc = r20 * X + r21 * Y + r22 * Z + tz;
-      const float iz = 1.0F / std::max(zc, 1e-3F);  // no branches in this loop: it is vectorised
-      const float a = xc * iz, b = yc * iz;
-      const float r2 = a * a + b * b;
-      const float radial = 1.0F + r2 * (k1 + r2 * (k2 + r2 * k3));
-      const float ad = a * radial + 2.0F * p1 * a * b + p2 * (r2 + 2.0F * a * a);
-      const float bd = b * radial + p1 * (r2 + 2.0F * b * b) + 2.0F * p2 * a * b;
-      const float u = fx * ad + cx;
-      const float v = fy * bd + cy;
-      // NaN (a ray that could not be computed) fails every comparison.
-      const bool valid = static_cast<bool>(static_cast<int>(dmm >= zmin) & static_cast<int>(dmm <= zmax) &
-                                           static_cast<int>(dmm > 0.0F) & static_cast<int>(zc > 1e-3F) &
-                                           static_cast<int>(r2 <= r2max) & static_cast<int>(u > umin) &
-                                           static_cast<int>(u < umax) & static_cast<int>(v > vmin) &
-                                           static_cast<int>(v < vmax));
-      uo[x] = u;
-      vo[x] = v;
-      zo[x] = valid ? zc : 0.0F;
+      const ColourPoint p = proj.project(rx[x], ry[x], src[x]);
+      uo[x] = p.u_px;
+      vo[x] = p.v_px;
+      zo[x] = p.z_mm;
     }
   }
 
@@ -407,7 +464,8 @@ void DepthRegistration::register_depth(const Image& depth, const RegistrationOpt
 
   // Draws into colour rows [band_lo, band_hi). Bands are disjoint, and the z-buffer keeps the minimum
   // whatever the order: the result does not depend on the number of threads.
-  const float half_fx = fx * 0.5F, half_fy = fy * 0.5F;
+  const float unit_mm = proj.unit_mm;
+  const float half_fx = proj.fx * 0.5F, half_fy = proj.fy * 0.5F;
   auto fill_band = [=, this, &depth](int band_lo, int band_hi) {
     for (int y = 0; y + 1 < h; ++y) {
       if (std::max(row_v_max_[y], row_v_max_[y + 1]) < static_cast<float>(band_lo) ||
@@ -475,20 +533,9 @@ void DepthRegistration::project(const Image& depth, const RegistrationOptions& o
   out.z_mm.resize(n);
   out.u_px.resize(n);
   out.v_px.resize(n);
-  const float unit_mm = static_cast<float>(info_.depth_unit_m * 1000.0);
-  const float zmin = static_cast<float>(options.min_depth_mm);
-  const float zmax = static_cast<float>(options.max_depth_mm);
-  const float fx = static_cast<float>(ccam.fx), fy = static_cast<float>(ccam.fy);
-  const float cx = static_cast<float>(ccam.cx), cy = static_cast<float>(ccam.cy);
-  const float k1 = static_cast<float>(ccam.distortion[0]), k2 = static_cast<float>(ccam.distortion[1]);
-  const float p1 = static_cast<float>(ccam.distortion[2]), p2 = static_cast<float>(ccam.distortion[3]);
-  const float k3 = static_cast<float>(ccam.distortion[4]);
-  const float r00 = R_[0], r01 = R_[1], r02 = R_[2], r10 = R_[3], r11 = R_[4], r12 = R_[5], r20 = R_[6],
-              r21 = R_[7], r22 = R_[8];
-  const float tx = t_mm_[0], ty = t_mm_[1], tz = t_mm_[2];
-  const float r2max = r2_max_;
-  const float umin = -0.5F, umax = static_cast<float>(ccam.width) - 0.5F;
-  const float vmin = -0.5F, vmax = static_cast<float>(ccam.height) - 0.5F;
+  // The colour image: pixel centres at integers, so it covers [-0.5, width - 0.5).
+  const ColourProjection proj(info_, R_, t_mm_, r2_max_, options, -0.5F, static_cast<float>(ccam.width) - 0.5F, -0.5F,
+                              static_cast<float>(ccam.height) - 0.5F);
   x0 = std::clamp(x0, 0, w);
   x1 = std::clamp(x1, x0, w);
   y0 = std::clamp(y0, 0, h);
@@ -496,38 +543,8 @@ void DepthRegistration::project(const Image& depth, const RegistrationOptions& o
   for (int y = y0; y < y1; ++y) {
     const auto* src = reinterpret_cast<const std::uint16_t*>(depth.row(y));
     const std::size_t base = static_cast<std::size_t>(y) * w;
-    const float* rx = ray_x_.data() + base;
-    const float* ry = ray_y_.data() + base;
-    float* xo = out.x_mm.data() + base;
-    float* yo = out.y_mm.data() + base;
-    float* zo = out.z_mm.data() + base;
-    float* uo = out.u_px.data() + base;
-    float* vo = out.v_px.data() + base;
-    for (int x = x0; x < x1; ++x) {  // as in register_depth(): branch-free, vectorised
-      const float dmm = static_cast<float>(src[x]) * unit_mm;
-      const float X = rx[x] * dmm, Y = ry[x] * dmm, Z = dmm;
-      const float xc = r00 * X + r01 * Y + r02 * Z + tx;
-      const float yc = r10 * X + r11 * Y + r12 * Z + ty;
-      const float zc = r20 * X + r21 * Y + r22 * Z + tz;
-      const float iz = 1.0F / std::max(zc, 1e-3F);
-      const float a = xc * iz, b = yc * iz;
-      const float r2 = a * a + b * b;
-      const float radial = 1.0F + r2 * (k1 + r2 * (k2 + r2 * k3));
-      const float ad = a * radial + 2.0F * p1 * a * b + p2 * (r2 + 2.0F * a * a);
-      const float bd = b * radial + p1 * (r2 + 2.0F * b * b) + 2.0F * p2 * a * b;
-      const float u = fx * ad + cx;
-      const float v = fy * bd + cy;
-      const bool valid = static_cast<bool>(static_cast<int>(dmm >= zmin) & static_cast<int>(dmm <= zmax) &
-                                           static_cast<int>(dmm > 0.0F) & static_cast<int>(zc > 1e-3F) &
-                                           static_cast<int>(r2 <= r2max) & static_cast<int>(u >= umin) &
-                                           static_cast<int>(u < umax) & static_cast<int>(v >= vmin) &
-                                           static_cast<int>(v < vmax));
-      xo[x] = xc;
-      yo[x] = yc;
-      zo[x] = valid ? zc : 0.0F;
-      uo[x] = u;
-      vo[x] = v;
-    }
+    project_row(proj, src, ray_x_.data() + base, ray_y_.data() + base, out.x_mm.data() + base, out.y_mm.data() + base,
+                out.z_mm.data() + base, out.u_px.data() + base, out.v_px.data() + base, x0, x1);
   }
 }
 

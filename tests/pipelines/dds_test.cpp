@@ -4,7 +4,6 @@
 // packets of exactly the same stamp. Nothing may be lost (reliable QoS, keep all), and the stamps the
 // subscribers emit must be the publishers' (the camera runs on the virtual clock, from 0).
 // The same across two network namespaces joined by a veth pair, where this process may make them.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -47,20 +46,6 @@ std::vector<std::string> stream_summaries(const std::string& log, const std::str
 
 class DdsPipelines : public Pipelines {
  protected:
-  /// pipe-run with a command in front (ip netns exec NS).
-  Process run_in(const std::string& prefix, const std::string& args) const {
-    Process p;
-    const std::string cmd = prefix + " env PIPEKIT_CACHE_DIR=" + (dir_ / "cache").string() + " " PIPEKIT_PIPE_RUN " " + args + " 2>&1";
-    FILE* f = ::popen(cmd.c_str(), "r");
-    if (f == nullptr) return p;
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) p.output.append(buf, n);
-    const int st = ::pclose(f);
-    p.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    return p;
-  }
-
   std::string camera_yaml(int domain, const std::string& net, int frames) const {
     const std::string ep = "domain_id: " + std::to_string(domain) + net + ", history_depth: 0, wait_for_subscribers: 1";
     return "pipekit: 1\n"
@@ -97,8 +82,8 @@ class DdsPipelines : public Pipelines {
                 const std::string& per_net, int domain, int frames) {
     write_file(dir_ / "camera.yaml", camera_yaml(domain, cam_net, frames));
     write_file(dir_ / "perception.yaml", perception_yaml(domain, per_net, frames));
-    auto perception = std::async(std::launch::async, [&] { return run_in(per_prefix, (dir_ / "perception.yaml").string()); });
-    const Process cam = run_in(cam_prefix, (dir_ / "camera.yaml").string() + " --deterministic");
+    auto perception = std::async(std::launch::async, [&] { return pipe_run((dir_ / "perception.yaml").string(), per_prefix); });
+    const Process cam = pipe_run((dir_ / "camera.yaml").string() + " --deterministic", cam_prefix);
     const Process per = perception.get();
     ASSERT_EQ(cam.status, 0) << cam.output;
     ASSERT_EQ(per.status, 0) << per.output << "\n--- camera ---\n" << cam.output;
@@ -126,8 +111,8 @@ TEST_F(DdsPipelines, TheSplitPipelinesClearTheTableTogether) {
   const std::string m = " --set objects.domain_id=" + std::to_string(domain) + " --set state_out.domain_id=" +
                         std::to_string(domain) + " --set gripper_out.domain_id=" + std::to_string(domain) +
                         " --set joint_states.domain_id=" + std::to_string(domain);
-  auto motion = std::async(std::launch::async, [&] { return run_in("", pipeline("split/motion.yaml") + m); });
-  const Process per = run_in("", pipeline("split/perception.yaml") + " --set camera.frames=200" + d);
+  auto motion = std::async(std::launch::async, [&] { return pipe_run(pipeline("split/motion.yaml") + m); });
+  const Process per = pipe_run(pipeline("split/perception.yaml") + " --set camera.frames=200" + d);
   const Process mot = motion.get();
   ASSERT_EQ(mot.status, 0) << mot.output << "\n--- perception ---\n" << per.output;
   EXPECT_THAT(mot.output, HasSubstr("summary: 4 picked, 0 failed, 0 skipped, 0 aborted"));

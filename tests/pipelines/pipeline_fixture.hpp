@@ -30,9 +30,13 @@ class Pipelines : public ::testing::Test {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
-  Process pipe_run(const std::string& args) const {
+  /// pipe-run with `args` (and stderr into the output), with the test's plugin cache; with a `prefix`,
+  /// the command in front of it (e.g. "ip netns exec NS"), which runs pipe-run through env.
+  Process pipe_run(const std::string& args, const std::string& prefix = {}) const {
     Process p;
-    const std::string cmd = "PIPEKIT_CACHE_DIR=" + (dir_ / "cache").string() + " " PIPEKIT_PIPE_RUN " " + args + " 2>&1";
+    const std::string cache = "PIPEKIT_CACHE_DIR=" + (dir_ / "cache").string();
+    const std::string cmd =
+        (prefix.empty() ? cache : prefix + " env " + cache) + " " PIPEKIT_PIPE_RUN " " + args + " 2>&1";
     FILE* f = ::popen(cmd.c_str(), "r");
     if (f == nullptr) return p;
     char buf[4096];
