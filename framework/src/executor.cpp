@@ -182,6 +182,7 @@ struct RtNode final : Context {
   std::vector<const void*> in_keys, out_keys;
   Duration tolerance{0};
   bool any_input = false;  // NodeSpec::wake_on_any_input: one packet of any trigger per invocation
+  bool blocking = false;   // NodeSpec::blocking: never run inline on a producer's thread
 
   // Sources.
   bool wake_set = false;
@@ -397,7 +398,7 @@ void Executor::Impl::dispatch(RtNode& n) {
     det_ready.push_back(&n);
     return;
   }
-  if (can_inline()) {
+  if (can_inline() && !n.blocking) {
     run_queued(n);
     return;
   }
@@ -501,11 +502,19 @@ void Executor::Impl::deliver(RtNode& c, std::size_t input, Packet&& p) {
       }
       break;
     }
-    if (c.state != RtNode::State::kRunning) {
+    if (c.state != RtNode::State::kRunning && !c.blocking) {
       // Queued (or idle with work): nobody is running it, so run it here and make room.
       c.state = RtNode::State::kRunning;
       lk.unlock();
       run_claimed(c);
+      lk.lock();
+      continue;
+    }
+    if (c.state == RtNode::State::kIdle) {
+      // A blocking node is never run here: hand it to the pool and wait for room.
+      c.state = RtNode::State::kQueued;
+      lk.unlock();
+      dispatch(c);
       lk.lock();
       continue;
     }
@@ -519,7 +528,7 @@ void Executor::Impl::deliver(RtNode& c, std::size_t input, Packet&& p) {
   }
   s.queue.push(std::move(p));
   if (c.state == RtNode::State::kIdle && c.has_work()) {
-    if (can_inline()) {
+    if (can_inline() && !c.blocking) {
       // The common case, a free consumer: claim it under the lock already held and run it here.
       c.state = RtNode::State::kRunning;
       run_claimed_locked(c, lk);
@@ -775,6 +784,7 @@ bool Executor::configure(Diagnostics& diags) {
     n->tolerance = rn.sync_tolerance;
     const NodeSpec& spec = rn.type->spec;
     n->any_input = spec.wake_on_any_input;
+    n->blocking = spec.blocking;
     n->in.resize(spec.inputs.size());
     n->current.resize(spec.inputs.size());
     for (std::size_t k = 0; k < spec.inputs.size(); ++k) {

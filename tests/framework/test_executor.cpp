@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "pipekit/testing/harness.hpp"
@@ -392,6 +393,25 @@ TEST(Executor, AWakeOnAnyNodeInAThreadedRunSeesEveryPacket) {
     // 0 + ... + 499 - (1000 + ... + 1299)
     EXPECT_THAT(lines_of(log), ElementsAre("-220100", "stopped"));
   }
+}
+
+// A node that declares it blocks (an arm waiting out its motion) is never run inline on the thread
+// of the node that fed it: the source's thread would stand still for as long.
+TEST(Executor, ABlockingNodeNeverRunsOnItsProducersThread) {
+  TempDir dir;
+  const std::string inline_log = (dir.path / "inline.txt").string();
+  const std::string blocking_log = (dir.path / "blocking.txt").string();
+  Ran r = run("pipekit: 1\nexecutor: {threads: 2, inline: true}\nnodes:\n"
+              "  src: {type: counter_source, params: {count: 200}}\n"
+              "  a: {type: test_thread_log, params: {file: " + inline_log + "}, inputs: {in: src.out}}\n"
+              "  b: {type: test_blocking_thread_log, params: {file: " + blocking_log + "}, inputs: {in: src.out}}\n");
+  EXPECT_EQ(r.result.outcome, RunResult::Outcome::kCompleted);
+  const std::vector<std::string> a = lines_of(inline_log), b = lines_of(blocking_log);
+  ASSERT_EQ(a.size(), 200U);
+  ASSERT_EQ(b.size(), 200U);
+  const std::set<std::string> source_thread(a.begin(), a.end());
+  ASSERT_EQ(source_thread.size(), 1U) << "a free consumer runs inline, on the source's thread";
+  for (const std::string& t : b) EXPECT_EQ(source_thread.count(t), 0U) << "the blocking node ran on the source's thread";
 }
 
 }  // namespace

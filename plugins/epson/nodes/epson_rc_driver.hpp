@@ -94,6 +94,7 @@ class EpsonRcDriver final : public Node {
         .input(kPoll)
         .output(kStateOut)
         .wake_on_any()
+        .blocks()
         .needs_device("an Epson RC+ controller with Remote Ethernet enabled (or epson-sim)");
   }
   void configure(Config& cfg) override;

@@ -72,7 +72,8 @@ class SimRobot final : public Node {
         .input(kPoll)
         .output(kStateOut)
         .resource(kWorld)
-        .wake_on_any();
+        .wake_on_any()
+        .blocks();
   }
   void configure(Config& cfg) override;
   Status start(Context& ctx) override;

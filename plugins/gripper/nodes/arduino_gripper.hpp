@@ -88,6 +88,7 @@ class ArduinoGripper final : public Node {
     return NodeSpec::make<Params>("The Arduino servo gripper on a serial port")
         .input(kCommand)
         .output(kState)
+        .blocks()
         .needs_device("the gripper's Arduino board on a serial port");
   }
   void configure(Config& cfg) override;

@@ -62,7 +62,8 @@ class SimGripper final : public Node {
     return NodeSpec::make<Params>("The servo gripper in the simulated cell")
         .input(kCommand)
         .output(kState)
-        .resource(kWorld);
+        .resource(kWorld)
+        .blocks();
   }
   void configure(Config& cfg) override;
   Status start(Context& ctx) override;

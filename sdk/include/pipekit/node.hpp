@@ -86,6 +86,10 @@ struct NodeSpec {
   /// other triggering inputs are empty in that invocation: use ctx.has()). A robot driver woken by
   /// motion targets and by status polls is one. False (the default): inputs are paired.
   bool wake_on_any_input = false;
+  /// True: process() may block for a long time (it waits for a motion, a servo's travel, a reply), so
+  /// the executor never runs the node inline on the thread of the node that fed it, which would stall
+  /// that producer (a camera) for as long; it always runs on the pool. A simulated or real arm is one.
+  bool blocking = false;
   /// Non-empty: configure() needs this hardware ("an OpenNI2 camera", "an Epson controller on the
   /// network") and fails without it. --describe says so; conformance tests do not expect such a node to
   /// configure on a machine without the device.
@@ -140,6 +144,10 @@ struct NodeSpec {
   }
   NodeSpec& wake_on_any() {
     wake_on_any_input = true;
+    return *this;
+  }
+  NodeSpec& blocks() {
+    blocking = true;
     return *this;
   }
   NodeSpec& needs_device(std::string what) {

@@ -145,6 +145,34 @@ class FileLog final : public Node {
   std::ofstream out_;
 };
 
+/// Writes the id of the thread each process() runs on; `blocks` declares it a blocking node.
+template <bool kBlocks>
+class ThreadLog final : public Node {
+ public:
+  struct Params {
+    Path file;
+    void visit(ParamVisitor& v) { v.field("file", file, "where to write").required(); }
+  };
+  static constexpr auto kIn = Input<AnyPayload>{"in", "packets"};
+  static NodeSpec spec() {
+    NodeSpec s = NodeSpec::make<Params>("Logs the thread each packet is processed on").input(kIn);
+    if (kBlocks) s.blocks();
+    return s;
+  }
+  void configure(Config& cfg) override {
+    out_.open(cfg.params<Params>().file.value);
+    if (!out_) cfg.fail("file", "cannot open it");
+  }
+  Status process(Context&) override {
+    out_ << std::this_thread::get_id() << "\n";
+    out_.flush();
+    return Status::ok();
+  }
+
+ private:
+  std::ofstream out_;
+};
+
 /// Records the payload address of the first packet, to check zero-copy forwarding.
 class AddressOf final : public Node {
  public:
@@ -191,5 +219,7 @@ PIPEKIT_PLUGIN("testing", "Nodes that exercise the engine") {
   registrar.add_node<FileLog>("test_file_log");
   registrar.add_node<AddressOf>("test_address_of");
   registrar.add_node<UseCounter>("test_use_counter");
+  registrar.add_node<ThreadLog<false>>("test_thread_log");
+  registrar.add_node<ThreadLog<true>>("test_blocking_thread_log");
   registrar.add_resource<Counter>("test_counter");
 }
