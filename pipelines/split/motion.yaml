@@ -14,7 +14,7 @@ resources:
   # The same scene, placement and seed as motion.yaml: both processes start from the same table.
   world:
     type: sim_world
-    params: {scene: ../../configs/scenes/paper.yaml, placement: random, area: pick_area, count: [5], seed: 13}
+    params: {scene: ../../configs/scenes/paper.yaml, placement: random, area: pick_area, classes: [1, 2, 4, 8, 20], count: [4], seed: 13}
 
 nodes:
   # Perception frames from the other process, with their original stamps (the sequencer's clock).

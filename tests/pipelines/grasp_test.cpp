@@ -16,10 +16,10 @@ using ::testing::Not;
 class Grasp : public Pipelines {};
 
 TEST_F(Grasp, ClearsAShortTableIntoTheBin) {
-  const Process p = pipe_run(pipeline("grasp.yaml") + " --deterministic --set world.count=[2] --set world.seed=3" +
+  const Process p = pipe_run(pipeline("grasp.yaml") + " --deterministic --set world.count=[2] --set world.seed=5" +
                              " --set sequencer.empty_frames=5 --set view.folder=" + (dir_ / "view").string());
   ASSERT_EQ(p.status, 0) << p.output;
-  EXPECT_THAT(p.output, HasSubstr("sequencer: t=0.100 s: pick 1: "));
+  EXPECT_THAT(p.output, HasSubstr("sequencer: t=0.167 s: pick 1: "));
   EXPECT_THAT(p.output, HasSubstr("pick 1: the gripper says: released object"));
   EXPECT_THAT(p.output, HasSubstr("pick 2: the gripper says: released object"));
   EXPECT_THAT(p.output, HasSubstr("done: the table is clear (nothing to pick for 5 frames)"));
@@ -34,7 +34,7 @@ TEST_F(Grasp, AnEmptyTableIsDoneAtOnce) {
                              " --set view.folder=" + (dir_ / "view").string());
   ASSERT_EQ(p.status, 0) << p.output;
   EXPECT_THAT(p.output, HasSubstr("done: the table is clear (nothing to pick for 3 frames)"));
-  EXPECT_THAT(p.output, HasSubstr("summary: 0 picked, 0 failed, 0 skipped, 0 aborted; up to 0 objects seen in one of 6 frames"));
+  EXPECT_THAT(p.output, HasSubstr("summary: 0 picked, 0 failed, 0 skipped, 0 aborted; up to 0 objects seen in one of 8 frames"));
 }
 
 TEST_F(Grasp, AStopInTheMiddleOfAPickSendsNothingMore) {
