@@ -12,12 +12,6 @@
 namespace pipekit::experiments {
 namespace {
 
-constexpr double kPoseTolM = 1e-6;
-
-bool at_xy(const Pose& p, double x, double y) {
-  return std::abs(p.position_m.x - x) <= kPoseTolM && std::abs(p.position_m.y - y) <= kPoseTolM;
-}
-
 std::string mm(double v_m) {
   const long r = std::lround(v_m * 10000.0);  // 0.1 mm
   std::string s = std::to_string(r / 10) + "." + std::to_string(std::abs(r % 10));
@@ -30,9 +24,6 @@ std::string mm(double v_m) {
 void GraspProtocol::configure(Config& cfg) {
   params_ = cfg.params<Params>();
   world_ = cfg.resource(kWorld);
-  if (params_.park_xy_m.size() != 2 || !std::isfinite(params_.park_xy_m[0]) || !std::isfinite(params_.park_xy_m[1]))
-    cfg.fail("park_xy_m", "needs two finite numbers, x and y [m]");
-
   const std::shared_ptr<const sim::WorldSnapshot> snap = world_->snapshot();
   if (snap->scene_file.empty())
     cfg.fail("world", "the world does not name its scene file: the grasp regions are read from it");
@@ -55,30 +46,8 @@ void GraspProtocol::configure(Config& cfg) {
     if (!seen_regions.insert(r).second) cfg.fail("regions", "region " + std::to_string(r) + " is listed twice");
   }
 
-  std::set<int> classes;
-  for (const sim::ObjectState& o : snap->objects) {
-    classes.insert(o.class_id);
-    all_ids_.push_back(o.id);
-  }
-  std::vector<std::int64_t> objects = params_.objects;
-  if (objects.empty()) objects.assign(classes.begin(), classes.end());
-  if (objects.empty())
-    cfg.fail("objects", "the world holds no objects: the scene's placement must put them in the world");
-  std::string have;
-  for (int c : classes) have += (have.empty() ? "" : ", ") + std::to_string(c);
-  std::set<std::int64_t> seen;
-  for (std::int64_t k : objects) {
-    if (!seen.insert(k).second) cfg.fail("objects", "class " + std::to_string(k) + " is listed twice");
-    if (classes.count(static_cast<int>(k)) == 0)
-      cfg.fail("objects", "class " + std::to_string(k) + " is not in the world (it holds classes " + have +
-                              "); give the world a placement that holds every class the protocol places, such as "
-                              "the paper scene's default");
-  }
-  for (std::size_t i = 0; i < all_ids_.size(); ++i) {
-    Pose p;
-    p.position_m = {params_.park_xy_m[0], params_.park_xy_m[1] + params_.park_spacing_m * static_cast<double>(i), 0.0};
-    park_.push_back(p);
-  }
+  const std::vector<std::int64_t> objects =
+      trial_world_.configure(cfg, *snap, params_.objects, params_.park_xy_m, params_.park_spacing_m);
 
   for (std::int64_t k : objects) {
     const sim::ObjectState* obj = nullptr;
@@ -126,13 +95,10 @@ std::string GraspProtocol::trial_text(std::size_t i) const {
 
 void GraspProtocol::set_trial(Context& ctx) {
   const Planned& t = trials_[current_];
-  // Park everything else first, place the trial's object last (upright, free, out of the bin).
-  for (std::size_t i = 0; i < all_ids_.size(); ++i)
-    if (all_ids_[i] != t.object_id) world_->place_object(all_ids_[i], park_[i]);
   Pose X_BO;
   X_BO.position_m = {t.x_m, t.y_m, 0.0};
   X_BO.orientation = yaw_quat(t.yaw_rad);
-  world_->place_object(t.object_id, X_BO);
+  trial_world_.set(*world_, t.object_id, X_BO);
   shown_ = false;
   chosen_ = false;
   frames_in_trial_ = 0;
@@ -193,25 +159,9 @@ Status GraspProtocol::on_frame(Context& ctx, const GroundTruth& gt) {
                          " frames (max_trial_frames): the sequencer neither finished a pick nor stayed idle");
   if (const ToolTarget* target = ctx.try_get(kTarget); target != nullptr && target->id != 0) chosen_ = true;
   if (!shown_) {
-    const GroundTruthObject* subject = nullptr;
-    bool others_parked = true;
-    for (const GroundTruthObject& o : gt.objects) {
-      if (o.id == t.object_id) {
-        subject = &o;
-        continue;
-      }
-      const auto it = std::find(all_ids_.begin(), all_ids_.end(), o.id);
-      const bool parked = it != all_ids_.end() && at_xy(o.X_BO, park_[static_cast<std::size_t>(it - all_ids_.begin())].position_m.x,
-                                                        park_[static_cast<std::size_t>(it - all_ids_.begin())].position_m.y);
-      if (!parked) {
-        others_parked = false;
-      } else if (o.visible_fraction > 0.0) {
-        return Status::error("frame " + std::to_string(gt.frame) + ": parked object " + std::to_string(o.id) + " (" +
-                             o.label + ") is in view (visible fraction " + std::to_string(o.visible_fraction) +
-                             "): set park_xy_m to a place the camera cannot see");
-      }
-    }
-    if (subject == nullptr || !others_parked || !at_xy(subject->X_BO, t.x_m, t.y_m)) {
+    TrialWorld::Seen seen;
+    if (Status st = trial_world_.look(gt, t.object_id, seen); !st.is_ok()) return st;
+    if (seen.subject == nullptr || !seen.others_parked || !TrialWorld::at_xy(seen.subject->X_BO, t.x_m, t.y_m)) {
       if (++stale_in_a_row_ > params_.max_stale_frames)
         return Status::error(std::to_string(stale_in_a_row_) + " frames in a row do not show " + trial_text(current_) +
                              ": the camera must render the same world resource the protocol sets");

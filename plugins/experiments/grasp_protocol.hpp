@@ -12,6 +12,7 @@
 #include "pipekit/types/pick.hpp"
 #include "pipekit/types/robot.hpp"
 #include "pipekit/types/vision.hpp"
+#include "trial_world.hpp"
 
 namespace pipekit::experiments {
 
@@ -131,8 +132,7 @@ class GraspProtocol final : public Node {
   Params params_;
   std::shared_ptr<sim::World> world_;
   std::vector<Planned> trials_;
-  std::vector<int> all_ids_;  ///< every object id in the world
-  std::vector<Pose> park_;    ///< parked pose, per entry of all_ids_
+  TrialWorld trial_world_;  ///< the classes, the parking, what a frame shows
   std::size_t current_ = 0;
   bool shown_ = false;        ///< the camera has shown the current trial
   bool chosen_ = false;       ///< the sequencer has chosen something in it

@@ -11,7 +11,6 @@
 namespace pipekit::experiments {
 namespace {
 
-constexpr double kPoseTolM = 1e-6;
 constexpr double kYawTolRad = 1e-6;
 
 double angle_diff(double a, double b) {
@@ -19,10 +18,6 @@ double angle_diff(double a, double b) {
   if (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
   if (d < -std::numbers::pi) d += 2.0 * std::numbers::pi;
   return std::abs(d);
-}
-
-bool at_xy(const Pose& p, double x, double y) {
-  return std::abs(p.position_m.x - x) <= kPoseTolM && std::abs(p.position_m.y - y) <= kPoseTolM;
 }
 
 }  // namespace
@@ -45,34 +40,9 @@ void LocalisationProtocol::configure(Config& cfg) {
   if (params_.yaws_deg.empty()) cfg.fail("yaws_deg", "needs at least one yaw");
   for (double v : params_.yaws_deg)
     if (!std::isfinite(v)) cfg.fail("yaws_deg", "has a value that is not finite");
-  if (params_.park_xy_m.size() != 2 || !std::isfinite(params_.park_xy_m[0]) || !std::isfinite(params_.park_xy_m[1]))
-    cfg.fail("park_xy_m", "needs two finite numbers, x and y [m]");
-
   const std::shared_ptr<const sim::WorldSnapshot> snap = world_->snapshot();
-  std::set<int> classes;
-  for (const sim::ObjectState& o : snap->objects) {
-    classes.insert(o.class_id);
-    all_ids_.push_back(o.id);
-  }
-  std::vector<std::int64_t> objects = params_.objects;
-  if (objects.empty()) objects.assign(classes.begin(), classes.end());
-  if (objects.empty())
-    cfg.fail("objects", "the world holds no objects: the scene's placement must put them in the world");
-  std::string have;
-  for (int c : classes) have += (have.empty() ? "" : ", ") + std::to_string(c);
-  std::set<std::int64_t> seen;
-  for (std::int64_t k : objects) {
-    if (!seen.insert(k).second) cfg.fail("objects", "class " + std::to_string(k) + " is listed twice");
-    if (classes.count(static_cast<int>(k)) == 0)
-      cfg.fail("objects", "class " + std::to_string(k) + " is not in the world (it holds classes " + have +
-                              "); give the world a placement that holds every class the protocol places, such as "
-                              "the paper scene's default");
-  }
-  for (std::size_t i = 0; i < all_ids_.size(); ++i) {
-    Pose p;
-    p.position_m = {params_.park_xy_m[0], params_.park_xy_m[1] + params_.park_spacing_m * static_cast<double>(i), 0.0};
-    park_.push_back(p);
-  }
+  const std::vector<std::int64_t> objects =
+      trial_world_.configure(cfg, *snap, params_.objects, params_.park_xy_m, params_.park_spacing_m);
   for (std::int64_t k : objects) {
     int id = 0;
     for (const sim::ObjectState& o : snap->objects)
@@ -106,14 +76,10 @@ std::string LocalisationProtocol::trial_text(std::size_t i) const {
 
 void LocalisationProtocol::set_trial(Context& ctx) {
   const Trial& t = trials_[current_];
-  // Park everything else first and place the trial's object last: a frame drawn between two of these
-  // calls never shows the trial's object at its pose with another object still in view.
-  for (std::size_t i = 0; i < all_ids_.size(); ++i)
-    if (all_ids_[i] != t.object_id) world_->place_object(all_ids_[i], park_[i]);
   Pose X_BO;
   X_BO.position_m = {t.x_m, t.y_m, 0.0};
   X_BO.orientation = yaw_quat(t.yaw_rad);
-  world_->place_object(t.object_id, X_BO);
+  trial_world_.set(*world_, t.object_id, X_BO);
   frames_in_trial_ = 0;
   stale_in_a_row_ = 0;
   ctx.log(LogLevel::kInfo, trial_text(current_));
@@ -129,26 +95,10 @@ Status LocalisationProtocol::process(Context& ctx) {
   if (done_) return Status::ok();  // frames drawn after the last trial, still in flight
   const GroundTruth& gt = ctx.get(kGroundTruthIn);
   const Trial& t = trials_[current_];
-  const GroundTruthObject* subject = nullptr;
-  bool others_parked = true;
-  for (const GroundTruthObject& o : gt.objects) {
-    if (o.id == t.object_id) {
-      subject = &o;
-      continue;
-    }
-    const auto it = std::find(all_ids_.begin(), all_ids_.end(), o.id);
-    const bool parked =
-        it != all_ids_.end() && at_xy(o.X_BO, park_[static_cast<std::size_t>(it - all_ids_.begin())].position_m.x,
-                                      park_[static_cast<std::size_t>(it - all_ids_.begin())].position_m.y);
-    if (!parked) {
-      others_parked = false;
-    } else if (o.visible_fraction > 0.0) {
-      return Status::error("frame " + std::to_string(gt.frame) + ": parked object " + std::to_string(o.id) + " (" +
-                           o.label + ") is in view (visible fraction " + std::to_string(o.visible_fraction) +
-                           "): set park_xy_m to a place the camera cannot see");
-    }
-  }
-  const bool shows_trial = subject != nullptr && others_parked && at_xy(subject->X_BO, t.x_m, t.y_m) &&
+  TrialWorld::Seen seen;
+  if (Status st = trial_world_.look(gt, t.object_id, seen); !st.is_ok()) return st;
+  const GroundTruthObject* subject = seen.subject;
+  const bool shows_trial = subject != nullptr && seen.others_parked && TrialWorld::at_xy(subject->X_BO, t.x_m, t.y_m) &&
                            angle_diff(yaw_rad(subject->X_BO.orientation), t.yaw_rad) <= kYawTolRad;
   if (!shows_trial) {
     ++stale_total_;

@@ -8,6 +8,7 @@
 #include "pipekit/node.hpp"
 #include "pipekit/sim/world.hpp"
 #include "pipekit/types/vision.hpp"
+#include "trial_world.hpp"
 
 namespace pipekit::experiments {
 
@@ -100,8 +101,7 @@ class LocalisationProtocol final : public Node {
   Params params_;
   std::shared_ptr<sim::World> world_;
   std::vector<Trial> trials_;
-  std::vector<int> all_ids_;  ///< every object id in the world
-  std::vector<Pose> park_;    ///< parked pose, per entry of all_ids_
+  TrialWorld trial_world_;  ///< the classes, the parking, what a frame shows
   std::size_t current_ = 0;   ///< trial being measured
   std::int64_t frames_in_trial_ = 0;
   std::int64_t stale_in_a_row_ = 0;
