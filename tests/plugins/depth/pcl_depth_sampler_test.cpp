@@ -326,7 +326,7 @@ TEST(PclDepthSampler, RegisteredDepthInputGivesTheSameAnswer) {
   const Timestamp ts(1000);
   reg.push("depth", sc.depth, ts);
   reg.push("info", kinect(), ts);
-  ASSERT_TRUE(reg.run().is_ok());
+  ASSERT_EQ(reg.run(), Status::ok());
   const Image registered = reg.values<Image>("registered").at(0);
   const Outcome r = run(detections(sc.boxes), registered, "{calibration: " + calib() + "}");
   ASSERT_TRUE(r.status.is_ok()) << r.status.message();
@@ -359,7 +359,7 @@ TEST(PclDepthSampler, FlagsBoxesItCannotMeasure) {
   EXPECT_TRUE(std::isnan(bare.top_height_m));
 
   const Outcome none = run(detections({sc.boxes[0]}), holes, "{calibration: " + calib() + "}");
-  ASSERT_TRUE(none.status.is_ok());
+  ASSERT_EQ(none.status, pipekit::Status::ok());
   EXPECT_EQ(none.samples.items[0].quality, SampleQuality::kNoDepth);
   EXPECT_EQ(none.samples.items[0].reason, "no valid depth in the box");
   EXPECT_TRUE(std::isnan(none.samples.items[0].p_C.z));
@@ -370,7 +370,7 @@ TEST(PclDepthSampler, TableOnlyAndTooSmallClusters) {
   // A box on the bare table, in the middle of the pick area.
   const BoxPx table_box{900, 500, 1000, 600};
   const Outcome r = run(detections({table_box}), empty.depth, "{calibration: " + calib() + "}");
-  ASSERT_TRUE(r.status.is_ok());
+  ASSERT_EQ(r.status, pipekit::Status::ok());
   EXPECT_EQ(r.samples.items[0].quality, SampleQuality::kNoDepth);
   EXPECT_THAT(r.samples.items[0].reason, ::testing::MatchesRegex("all [0-9]+ depth points in the box lie on the table"));
   // A 12 mm object: a handful of points, below min_cluster_points.
@@ -379,7 +379,7 @@ TEST(PclDepthSampler, TableOnlyAndTooSmallClusters) {
   tiny.height_m = 0.03;
   const Scene sc = render({tiny});
   const Outcome t = run(detections(sc.boxes), sc.depth, "{calibration: " + calib() + ", min_cluster_points: 40}");
-  ASSERT_TRUE(t.status.is_ok());
+  ASSERT_EQ(t.status, pipekit::Status::ok());
   EXPECT_EQ(t.samples.items[0].quality, SampleQuality::kNoDepth);
   EXPECT_THAT(t.samples.items[0].reason,
               ::testing::MatchesRegex("the object's cluster has [0-9]+ points, fewer than 40 \\([0-9]+ depth points in "
@@ -388,7 +388,7 @@ TEST(PclDepthSampler, TableOnlyAndTooSmallClusters) {
   // The same object with fewer required points: measured, its top face too small: "few points".
   const Outcome f = run(detections(sc.boxes), sc.depth,
                     "{calibration: " + calib() + ", min_cluster_points: 3, min_top_points: 200}");
-  ASSERT_TRUE(f.status.is_ok());
+  ASSERT_EQ(f.status, pipekit::Status::ok());
   EXPECT_EQ(f.samples.items[0].quality, SampleQuality::kFewPoints);
   EXPECT_THAT(f.samples.items[0].reason, ::testing::MatchesRegex("[0-9]+ points on the object's top face, fewer than 200"));
   EXPECT_FALSE(std::isnan(f.samples.items[0].p_C.x));
@@ -398,16 +398,16 @@ TEST(PclDepthSampler, RansacWithoutTableAroundTheBoxesGivesNoPositions) {
   const Scene sc = render({can()});
   Image only_box = Image::allocate(sc.depth.width, sc.depth.height, PixelFormat::kGray16, "depth");  // all 0
   const Outcome r = run(detections(sc.boxes), only_box, "{table: ransac, calibration: " + calib() + "}");
-  ASSERT_TRUE(r.status.is_ok());
+  ASSERT_EQ(r.status, pipekit::Status::ok());
   EXPECT_EQ(r.samples.items[0].quality, SampleQuality::kNoDepth);
   EXPECT_EQ(r.samples.items[0].reason, "no valid depth in the box");
   // Too few points around the boxes to fit the table to.
   const Image& inside = sc.depth;
   const Outcome ok = run(detections(sc.boxes), sc.depth, "{table: ransac, calibration: " + calib() + ", ring_px: 4}");
-  ASSERT_TRUE(ok.status.is_ok());
+  ASSERT_EQ(ok.status, pipekit::Status::ok());
   const Outcome no_ring =
       run(detections(sc.boxes), inside, "{table: ransac, calibration: " + calib() + ", ring_px: 4, min_table_points: 100000}");
-  ASSERT_TRUE(no_ring.status.is_ok());
+  ASSERT_EQ(no_ring.status, pipekit::Status::ok());
   EXPECT_EQ(no_ring.samples.items[0].quality, SampleQuality::kNoDepth);
   EXPECT_THAT(no_ring.samples.items[0].reason,
               ::testing::MatchesRegex("only [0-9]+ depth points around the boxes to fit the table to \\(100000 needed\\)"));
@@ -419,7 +419,7 @@ TEST(PclDepthSampler, ZeroDepthNeverBecomesAPoint) {
   n.holes = 0.3;
   const Scene sc = render({can()}, n);
   const Outcome r = run(detections(sc.boxes), sc.depth, "{calibration: " + calib() + "}");
-  ASSERT_TRUE(r.status.is_ok());
+  ASSERT_EQ(r.status, pipekit::Status::ok());
   const ObjectSample& s = r.samples.items[0];
   ASSERT_TRUE(has_position(s.quality)) << s.reason;
   EXPECT_TRUE(std::isfinite(s.p_C.x) && std::isfinite(s.p_C.y) && std::isfinite(s.p_C.z));
@@ -464,9 +464,9 @@ TEST(PclDepthSampler, BadParametersAndCalibrationFilesAreConfigurationErrors) {
   EXPECT_THAT(error("{table: plane}"), HasSubstr("table"));
   EXPECT_THAT(error("{calibration: /nonexistent/cell.yaml}"),
               HasSubstr("/nonexistent/cell.yaml: cannot open the calibration file"));
-  const std::string file = ::testing::TempDir() + "/pcl_bad_calib.yaml";
+  const std::string file = ::testing::TempDir() + "/pcl_bad_calib_" + std::to_string(::getpid()) + ".yaml";
   std::ofstream(file) << "X_BC:\n  position_m: [1, 2]\n  rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n";
-  EXPECT_THAT(error("{calibration: " + file + "}"), HasSubstr("pcl_bad_calib.yaml:2:15: X_BC.position_m must be a list of 3 numbers [m]"));
+  EXPECT_THAT(error("{calibration: " + file + "}"), HasSubstr(file + ":2:15: X_BC.position_m must be a list of 3 numbers [m]"));
   std::ofstream(file) << "camera: depth\nX_BC:\n  position_m: [1, 2, 3]\n  rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n";
   EXPECT_THAT(error("{calibration: " + file + "}"),
               HasSubstr("the calibration is of camera 'depth', the sampler's points are in the colour camera's frame 'color'"));

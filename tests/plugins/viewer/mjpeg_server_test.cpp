@@ -5,6 +5,7 @@
 #include <chrono>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -26,6 +27,18 @@ std::shared_ptr<const std::vector<std::uint8_t>> jpeg_of(int width, int height, 
     px[i + 1] = g;
     px[i + 2] = r;
   }
+  auto out = std::make_shared<std::vector<std::uint8_t>>();
+  std::string error;
+  EXPECT_TRUE(encode_jpeg_bgr(px.data(), width, height, static_cast<std::size_t>(width) * 3, 90, *out, error)) << error;
+  return out;
+}
+
+/// A JPEG of uniform noise, which barely compresses.
+std::shared_ptr<const std::vector<std::uint8_t>> noise_jpeg(int width, int height, unsigned seed) {
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(width * height * 3));
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> value(0, 255);
+  for (auto& p : px) p = static_cast<std::uint8_t>(value(rng));
   auto out = std::make_shared<std::vector<std::uint8_t>>();
   std::string error;
   EXPECT_TRUE(encode_jpeg_bgr(px.data(), width, height, static_cast<std::size_t>(width) * 3, 90, *out, error)) << error;
@@ -122,13 +135,14 @@ TEST(MjpegServer, ASlowClientNeverHoldsUpPublishAndGetsWholeFrames) {
   Client slow(port);
   slow.send("GET /stream HTTP/1.0\r\n\r\n");
   ASSERT_TRUE(wait_for_clients(server, 1));
-  // 200 frames of ~60 KB while the client reads nothing: far more than the socket buffers hold.
+  // 200 frames of noise (a few hundred KB each: noise does not compress) while the client reads
+  // nothing: many times what the loopback socket buffers hold, so the server must drop frames. Flat
+  // frames of a few KB would all fit in the buffers and prove nothing. publish() waiting for the
+  // client would hang here, which ctest's timeout reports.
   std::vector<std::shared_ptr<const std::vector<std::uint8_t>>> frames;
-  for (int i = 0; i < 4; ++i) frames.push_back(jpeg_of(640, 480, static_cast<std::uint8_t>(60 * i), 128, 30));
-  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4; ++i) frames.push_back(noise_jpeg(640, 480, static_cast<unsigned>(i)));
+  ASSERT_GT(frames[0]->size(), 100'000U);
   for (int i = 0; i < 200; ++i) server.publish(frames[static_cast<std::size_t>(i % 4)]);
-  const auto publish_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(publish_ms, 1000.0) << "publish() must not wait for the client";  // generous: it takes microseconds
   // What the client then reads is whole frames; a new one after the burst still reaches it.
   const cv::Mat first = cv::imdecode(read_part(slow), cv::IMREAD_COLOR);
   ASSERT_FALSE(first.empty());

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "pipekit/types/eigen.hpp"
 
@@ -37,8 +41,35 @@ std::string line_of(const std::string& text, const std::string& needle) {
   return std::to_string(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n') + 1) + ":";
 }
 
+namespace {
+
+/// A folder of this test process alone, removed when it exits. ctest runs each test as its own
+/// process, many at once: files of one fixed name in the shared temporary folder would be rewritten
+/// by one test while another reads them.
+class ProcessTempDir {
+ public:
+  ProcessTempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "pipekit-sim-camera-XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("cannot create a folder like " + tmpl);
+    path_ = tmpl;
+  }
+  ~ProcessTempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ProcessTempDir(const ProcessTempDir&) = delete;
+  ProcessTempDir& operator=(const ProcessTempDir&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace
+
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  static const ProcessTempDir dir;
+  const std::string path = (dir.path() / name).string();
   std::ofstream(path) << text;
   return path;
 }

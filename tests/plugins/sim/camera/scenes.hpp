@@ -27,7 +27,7 @@ std::string read(const std::string& path);
 std::string replace(std::string text, const std::string& from, const std::string& to);
 /// "LINE:" of the first line holding `needle`, 1-based.
 std::string line_of(const std::string& text, const std::string& needle);
-/// Writes `text` to a file of the test's temporary folder; returns its path.
+/// Writes `text` to a file of this test process's own temporary folder; returns its path.
 std::string write_temp(const std::string& name, const std::string& text);
 
 Pose pose(const Eigen::Isometry3d& X);
