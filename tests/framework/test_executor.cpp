@@ -222,7 +222,7 @@ TEST(Harness, PairsInputsByExactTimestampAndDropsTheUnmatched) {
   testing::NodeHarness h("test_pair_sum", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
   for (std::int64_t t : {0, 10, 20}) h.push("a", t, Timestamp(t));
   for (std::int64_t t : {0, 15, 20}) h.push("b", t * 100, Timestamp(t));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<std::int64_t>("sum"), (std::vector<std::int64_t>{0, 2020}));
 }
 
@@ -230,7 +230,7 @@ TEST(Harness, PairsWithinATolerance) {
   testing::NodeHarness h("test_pair_sum", "{sync: {tolerance_ms: 2}}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
   for (std::int64_t ms : {0, 33, 66}) h.push("a", ms, Timestamp(ms * 1'000'000));
   for (std::int64_t ms : {1, 34, 68}) h.push("b", ms, Timestamp(ms * 1'000'000));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<std::int64_t>("sum"), (std::vector<std::int64_t>{1, 67, 134}));
 }
 
@@ -241,7 +241,7 @@ TEST(Harness, LatchedInputIsReadWithoutWakingTheNode) {
   h.push("in", std::int64_t{1}, Timestamp(0));
   h.push("state", std::int64_t{7}, Timestamp(5));
   h.push("in", std::int64_t{2}, Timestamp(10));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{999, 2007}));
 }
 
@@ -274,7 +274,7 @@ TEST(Harness, PayloadsOutliveTheHarnessAndThePluginThatMadeThem) {
   std::vector<Image> frames;
   {
     pipekit::testing::NodeHarness h("image_source", "{count: 1, width: 8, height: 4}");
-    ASSERT_TRUE(h.run().is_ok());
+    ASSERT_EQ(h.run(), Status::ok());
     frames = h.values<Image>("image");
   }
   ASSERT_EQ(frames.size(), 1u);
@@ -310,7 +310,7 @@ TEST(Harness, MakesResourcesFromYaml) {
   o.resources_yaml = "{counter: {type: test_counter, params: {start: 100}}}";
   testing::NodeHarness h("test_use_counter", "{}", o);
   for (std::int64_t v : {1, 2}) h.push("in", v, Timestamp(v));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{101, 103}));
 }
 
@@ -319,7 +319,7 @@ TEST(Harness, BindsASlotToAResourceWithAnotherId) {
   o.resources_yaml = "{shared: {type: test_counter, params: {start: 5}}}";
   testing::NodeHarness h("test_use_counter", "{resources: {counter: shared}}", o);
   h.push("in", std::int64_t{1}, Timestamp(1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{6}));
 }
 
@@ -329,7 +329,7 @@ TEST(Harness, HandsTheNodeAResourceTheTestMade) {
   testing::NodeHarness h("test_use_counter", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
   h.provide<pipekit_test::Counter>("counter", counter);
   h.push("in", std::int64_t{2}, Timestamp(1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{42}));
   EXPECT_EQ(counter->value, 41);  // the node changed the test's own object
 }
@@ -366,7 +366,7 @@ TEST(Harness, AWakeOnAnyNodeRunsOncePerPacketOfEitherInputInTimestampOrder) {
   testing::NodeHarness h("test_merge", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
   for (std::int64_t t : {0, 20, 30}) h.push("a", t, Timestamp(t));
   for (std::int64_t t : {10, 20, 40}) h.push("b", t, Timestamp(t));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   // A tie (20) goes to the first declared input.
   EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{0, -10, 20, -20, 30, -40}));
 }
@@ -374,7 +374,7 @@ TEST(Harness, AWakeOnAnyNodeRunsOncePerPacketOfEitherInputInTimestampOrder) {
 TEST(Harness, AWakeOnAnyNodeRunsOnOneInputWhileTheOtherIsSilent) {
   testing::NodeHarness h("test_merge", "{}", {{PIPEKIT_TEST_PLUGIN_DIR "/good"}});
   for (std::int64_t t : {1, 2, 3}) h.push("a", t, Timestamp(t));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<std::int64_t>("out"), (std::vector<std::int64_t>{1, 2, 3}));
 }
 

@@ -1,15 +1,27 @@
 #include <gmock/gmock.h>
 
 #include "pipekit/packet.hpp"
+#include "pipekit/status.hpp"
 #include "pipekit/types/image.hpp"
 
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include "test_util.hpp"
 
 namespace pipekit {
 namespace {
+
+TEST(Status, ComparesCodeAndMessageAndPrintsTheMessage) {
+  EXPECT_EQ(Status::ok(), Status());
+  EXPECT_EQ(Status::error("a"), Status::error("a"));
+  EXPECT_NE(Status::error("a"), Status::error("b"));
+  EXPECT_NE(Status::ok(), Status::end_of_stream());
+  std::ostringstream s;
+  s << Status::ok() << "; " << Status::end_of_stream() << "; " << Status::error("frame 3: no depth");
+  EXPECT_EQ(s.str(), "ok; end of stream; error: frame 3: no depth");
+}
 
 TEST(Packet, CopiesShareOnePayload) {
   Packet a = Packet::make<Image>(Timestamp(5), 3, Image::allocate(64, 32, PixelFormat::kBgr8));

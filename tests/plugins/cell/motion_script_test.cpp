@@ -31,7 +31,7 @@ TEST(MotionScript, IssuesEachStepOnlyAfterThePreviousWasAcknowledged) {
   h.push("robot", robot_ack(1, MotionOutcome::kDone), Timestamp(15 * kMs));    // acknowledges step 1
   h.push("gripper", gripper_ack(2, MotionOutcome::kDone), Timestamp(35 * kMs));  // step 2
   h.push("robot", robot_ack(4, MotionOutcome::kDone), Timestamp(95 * kMs));    // step 4
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
 
   const auto joints = h.values<JointTarget>("joint_target");
   ASSERT_EQ(joints.size(), 1U);
@@ -108,7 +108,7 @@ TEST(MotionScript, IgnoresAcknowledgementsOfOtherCommands) {
                 options());
   ticks(h, 5);
   h.push("robot", robot_ack(7, MotionOutcome::kFailed, "someone else's"), Timestamp(5 * kMs));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<JointTarget>("joint_target").at(0).id, 100U);
   EXPECT_TRUE(h.outputs("done").empty());
 }

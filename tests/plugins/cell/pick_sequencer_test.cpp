@@ -154,7 +154,7 @@ TEST(PickSequencer, WalksOnePickThroughEveryStepAndFinishesWhenTheTableIsClear) 
   frames(h, 0, 90, frame({can}));
   frames(h, 90, 200, frame({}));
   acknowledge_pick(h, 1, 0);
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
 
   const auto tool = h.values<ToolTarget>("tool_target");
   ASSERT_EQ(tool.size(), 5U);  // approach, descend, lift, carry, home
@@ -231,7 +231,7 @@ TEST(PickSequencer, GraspHeightRules) {
     initial(h);
     frames(h, 0, 30, frame({c.o}));
     acknowledge_pick(h, {.until = "descend"});
-    ASSERT_TRUE(h.run().is_ok());
+    ASSERT_EQ(h.run(), Status::ok());
     const auto tool = h.values<ToolTarget>("tool_target");
     ASSERT_EQ(tool.size(), 2U) << c.params;
     EXPECT_NEAR(tool[1].X_BT.position_m.z, c.grasp_z, 1e-12) << c.params;
@@ -244,7 +244,7 @@ TEST(PickSequencer, AnObjectTooTallForTheFingersIsSkipped) {
   NodeHarness h("pick_sequencer", "{" + kBase + ", finger_length_m: 0.03}", options());
   initial(h);
   frames(h, 0, 50, frame({object(5, "water_bottle", 0.9F, {0.6, 0.6, 0.1}, 0.40)}));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_TRUE(h.outputs("tool_target").empty());
   const auto picks = h.values<PickResult>("picks");
   ASSERT_EQ(picks.size(), 1U);
@@ -256,7 +256,7 @@ TEST(PickSequencer, AnObjectBeyondMaxReachIsSkippedBeforeTheIk) {
   NodeHarness h("pick_sequencer", "{" + kBase + ", max_reach_m: 0.85}", options());
   initial(h);
   frames(h, 0, 50, frame({object(1, "pepsi_can", 0.9F, {0.80, 0.52, 0.06}, 0.1155)}));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_TRUE(h.outputs("tool_target").empty());
   const auto picks = h.values<PickResult>("picks");
   ASSERT_EQ(picks.size(), 1U);
@@ -268,7 +268,7 @@ TEST(PickSequencer, OffsetsTheGraspToTheAxisAndTurnsTheJawsAlongTheCameraRay) {
   initial(h);
   // The camera at (1.75, 0.45); the point at (0.75, 0.45): the ray runs along -x.
   frames(h, 0, 10, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.45, 0.06}, 0.1155)}));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto tool = h.values<ToolTarget>("tool_target");
   ASSERT_EQ(tool.size(), 1U);
   EXPECT_NEAR(tool[0].X_BT.position_m.x, 0.72, 1e-12);
@@ -286,7 +286,7 @@ TEST(PickSequencer, ClosesTheJawsAlongTheObjectsOwnClosingDirection) {
   auto box = object(10, "juice_box", 0.9F, {0.60, 0.30, 0.07}, 0.1465);
   box.grasp_axis_B = {std::cos(0.5), std::sin(0.5), 0.0};
   frames(h, 0, 10, frame({box}));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto tool = h.values<ToolTarget>("tool_target");
   ASSERT_EQ(tool.size(), 1U);
   const Vec3 jaw = jaw_axis(tool[0]);
@@ -295,7 +295,7 @@ TEST(PickSequencer, ClosesTheJawsAlongTheObjectsOwnClosingDirection) {
   NodeHarness ray("pick_sequencer", "{settle_frames: 0, align_jaws: camera_ray}", options());
   initial(ray);
   frames(ray, 0, 10, frame({box}));
-  ASSERT_TRUE(ray.run().is_ok());
+  ASSERT_EQ(ray.run(), Status::ok());
   const Vec3 r = jaw_axis(ray.values<ToolTarget>("tool_target").at(0));
   const double dx = 0.60 - 1.75, dy = 0.30 - 0.45;
   EXPECT_NEAR(std::abs(r.x * dx + r.y * dy) / std::hypot(dx, dy), 1.0, 1e-9) << "camera_ray ignores grasp_axis_B";
@@ -313,7 +313,7 @@ TEST(PickSequencer, FusesTheChosenObjectOverTheLastFrames) {
     if (std::isfinite(yaws[i])) box.grasp_axis_B = {std::cos(yaws[i]), std::sin(yaws[i]), 0.0};
     h.push("objects", frame({box}), at_ms(10 * i));
   }
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto tool = h.values<ToolTarget>("tool_target");
   ASSERT_EQ(tool.size(), 1U);
   EXPECT_EQ(h.outputs("tool_target")[0].timestamp(), at_ms(40));
@@ -336,7 +336,7 @@ TEST(PickSequencer, ANewSceneForgetsWhatWasSkippedAndIgnoresOlderFrames) {
   frames(h, 0, 30, frame({far}));
   h.push("scene", std::int64_t{2}, at_ms(55));
   frames(h, 30, 90, frame({far}));  // 30 ... 50 ms are older than the scene: not used
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto picks = h.values<PickResult>("picks");
   ASSERT_EQ(picks.size(), 2U) << "skipped once per scene";
   EXPECT_EQ(picks[0].outcome, PickOutcome::kSkipped);
@@ -351,7 +351,7 @@ TEST(PickSequencer, AFlaggedLocalisationIsSkippedWithItsReasonAndNeverSent) {
   o.quality = SampleQuality::kNoDepth;
   o.reason = "no valid depth in the 5 x 5 window";
   frames(h, 0, 100, frame({o}));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_TRUE(h.outputs("tool_target").empty());
   EXPECT_TRUE(h.outputs("gripper_command").empty());
   const auto picks = h.values<PickResult>("picks");
@@ -373,7 +373,7 @@ TEST(PickSequencer, AnIkRejectionSkipsTheObjectAndTheNextOneIsPicked) {
   frames(h, 100, 200, frame({far}));
   h.push("ik", MotionResult{1, MotionOutcome::kRejected, "out of reach"}, at_ms(5));
   acknowledge_pick(h, 2, 20);  // the second object is chosen at 20 ms
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto picks = h.values<PickResult>("picks");
   ASSERT_EQ(picks.size(), 2U);
   EXPECT_EQ(picks[0].outcome, PickOutcome::kSkipped);
@@ -397,7 +397,7 @@ TEST(PickSequencer, ARejectedDescentSendsTheArmHomeAndSkipsTheObject) {
   acknowledge_pick(h, {.refuse = "descend",
                        .outcome = MotionOutcome::kRejected,
                        .message = "the tool point is 0.0100 m above the table at the target; at least 0.0200 m is required"});
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto tool = h.values<ToolTarget>("tool_target");
   ASSERT_EQ(tool.size(), 3U);
   EXPECT_EQ(tool[2].id, 4U);
@@ -417,7 +417,7 @@ TEST(PickSequencer, AGraspOnNothingFailsWithTheReasonAndIsNotRetried) {
   frames(h, 0, 200, frame({can}));  // perception still sees it where it was
   acknowledge_pick(h, {.hold = GripperHold::kEmpty,
                        .grasp_message = "object 1 (pepsi_can) is knocked over: put it back upright before grasping it"});
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto grip = h.values<GripperCommand>("gripper_command");
   ASSERT_EQ(grip.size(), 3U);
   EXPECT_EQ(grip[2].action, GripperAction::kOpen);
@@ -465,7 +465,7 @@ TEST(PickSequencer, AGripperThatCannotTellAHoldIsCheckedByTheCamera) {
   initial(h);
   frames(h, 0, 200, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
   acknowledge_pick(h, 1, 0, GripperHold::kUnknown);
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto picks = h.values<PickResult>("picks");
   ASSERT_EQ(picks.size(), 2U);
   EXPECT_EQ(picks[0].outcome, PickOutcome::kPicked);
@@ -484,7 +484,7 @@ TEST(PickSequencer, RetriesAFailedGraspWhenAsked) {
   frames(h, 160, 250, frame({}));
   acknowledge_pick(h, {.hold = GripperHold::kEmpty, .grasp_message = "no object between the jaws"});  // commands 1 ... 7
   acknowledge_pick(h, {.first_id = 8, .t0_ms = 80});  // the second attempt, chosen at 80 ms
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto picks = h.values<PickResult>("picks");
   ASSERT_EQ(picks.size(), 2U);
   EXPECT_EQ(picks[0].outcome, PickOutcome::kFailed);
@@ -549,7 +549,7 @@ TEST(PickSequencer, NothingDetectedEndsWhenTheTableStaysEmptyOrWaitsAsConfigured
     NodeHarness h("pick_sequencer", "{settle_frames: 2, empty_frames: 5}", options());
     initial(h);
     frames(h, 0, 200, frame({}));
-    ASSERT_TRUE(h.run().is_ok());
+    ASSERT_EQ(h.run(), Status::ok());
     ASSERT_EQ(h.outputs("done").size(), 1U);
     EXPECT_EQ(h.outputs("done")[0].timestamp(), at_ms(60)) << "2 settle frames, then 5 empty ones";
     EXPECT_TRUE(h.outputs("picks").empty());
@@ -558,7 +558,7 @@ TEST(PickSequencer, NothingDetectedEndsWhenTheTableStaysEmptyOrWaitsAsConfigured
     NodeHarness h("pick_sequencer", "{empty_frames: 0}", options());
     initial(h);
     frames(h, 0, 500, frame({}));
-    ASSERT_TRUE(h.run().is_ok());
+    ASSERT_EQ(h.run(), Status::ok());
     EXPECT_TRUE(h.outputs("done").empty());
     EXPECT_TRUE(h.outputs("tool_target").empty());
   }
@@ -568,7 +568,7 @@ TEST(PickSequencer, WaitsForTheSceneToSettleBeforeChoosing) {
   NodeHarness h("pick_sequencer", "{settle_frames: 3}", options());
   initial(h);
   frames(h, 0, 40, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   ASSERT_EQ(h.outputs("tool_target").size(), 1U);
   EXPECT_EQ(h.outputs("tool_target")[0].timestamp(), at_ms(30));
 }
@@ -603,7 +603,7 @@ TEST(PickSequencer, AnOpeningPerClassBecomesAServoAngle) {
   initial(h);
   frames(h, 0, 20, frame({object(1, "pepsi_can", 0.9F, {0.75, 0.35, 0.06}, 0.1155)}));
   acknowledge_pick(h, {.until = "open"});
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto grip = h.values<GripperCommand>("gripper_command");
   ASSERT_EQ(grip.size(), 1U);
   EXPECT_EQ(grip[0].action, GripperAction::kMoveTo);
@@ -618,7 +618,7 @@ TEST(PickSequencer, StopsAfterMaxPicks) {
   frames(h, 0, 90, frame({a, b}));
   frames(h, 90, 200, frame({b}));
   acknowledge_pick(h, 1, 0);
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.values<PickResult>("picks").size(), 1U);
   ASSERT_EQ(h.outputs("done").size(), 1U);
   EXPECT_EQ(h.outputs("done")[0].timestamp(), at_ms(90));

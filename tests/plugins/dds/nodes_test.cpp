@@ -52,7 +52,7 @@ TEST(DdsNodes, ImagesRoundTripWithStampsAndPixels) {
     for (std::size_t k = 0; k < im.size_bytes(); k += 4099) im.mutable_data()[k] = static_cast<std::uint8_t>(i + k);
     pub.push("image", std::move(im), Timestamp(1'000'000'000LL * i + 33'333'333LL));
   }
-  ASSERT_TRUE(pub.run().is_ok());
+  ASSERT_EQ(pub.run(), Status::ok());
   const auto [status, got] = sub.get();
   ASSERT_TRUE(status.is_ok()) << status.message();
   ASSERT_EQ(got.size(), static_cast<std::size_t>(kFrames));
@@ -85,7 +85,7 @@ TEST(DdsNodes, DetectionsRoundTripAndEndWithThePublisher) {
     d.items.push_back({i % 20 + 1, "object" + std::to_string(i), 0.5F, {10.0F * i, 20, 10.0F * i + 8, 40}});
     pub.push("detections", std::move(d), Timestamp(100 + i));
   }
-  ASSERT_TRUE(pub.run().is_ok());
+  ASSERT_EQ(pub.run(), Status::ok());
   const auto [status, got] = sub.get();
   ASSERT_TRUE(status.is_ok()) << status.message();
   ASSERT_EQ(got.size(), 20U);

@@ -119,7 +119,7 @@ TEST(CenterDepthSampler, FlagsBoxesWithoutEnoughDepth) {
 
 TEST(CenterDepthSampler, IgnoresReturnsOutsideTheRange) {
   const Sampled r = sample(detections({box(100, 100, 140, 140)}), plane(400), info());
-  ASSERT_TRUE(r.status.is_ok());
+  ASSERT_EQ(r.status, pipekit::Status::ok());
   EXPECT_EQ(r.samples.items[0].quality, SampleQuality::kNoDepth);
   const Sampled r2 = sample(detections({box(100, 100, 140, 140)}), plane(400), info(), "{min_depth_mm: 300}");
   EXPECT_EQ(r2.samples.items[0].quality, SampleQuality::kGood);
@@ -127,7 +127,7 @@ TEST(CenterDepthSampler, IgnoresReturnsOutsideTheRange) {
 
 TEST(CenterDepthSampler, FlagsBoxesOutsideTheImage) {
   const Sampled r = sample(detections({box(1900, 100, 1930, 140), box(10, 10, 5, 20)}), plane(1200), info());
-  ASSERT_TRUE(r.status.is_ok());
+  ASSERT_EQ(r.status, pipekit::Status::ok());
   EXPECT_EQ(r.samples.items[0].quality, SampleQuality::kOutsideImage);
   EXPECT_THAT(r.samples.items[0].reason, HasSubstr("is not inside the 1920x1080 image"));
   EXPECT_EQ(r.samples.items[1].quality, SampleQuality::kOutsideImage);

@@ -516,7 +516,7 @@ TEST(DepthToColor, PairsFramesByTimestampAndEmitsOnePerPair) {
     h.push("depth", depth, Timestamp(1000 + 33000000LL * k));
     h.push("info", info, Timestamp(1000 + 33000000LL * k));
   }
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), pipekit::Status::ok());
   const auto& out = h.outputs("registered");
   ASSERT_EQ(out.size(), 3U);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(out[k].timestamp(), Timestamp(1000 + 33000000LL * k));

@@ -42,7 +42,7 @@ TEST(GtDetections, GivesTheTrueClassLabelAndVisibleBoxOfEveryVisibleEnoughObject
          truth({object(1, 3, {800, 400, 870, 560}, 0.9), object(2, 5, {10, 10, 60, 90}, 0.2),
                 object(3, 9, {0, 0, 0, 0}, 0.0), held, object(5, 13, {1900, 500, 1920, 600}, 1.0)}),
          Timestamp(5));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto out = h.values<Detections>("detections");
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(out[0].frame_id, "color");
@@ -71,7 +71,7 @@ TEST(GtDetections, TakesTheImageSizeFromInfoAndClipsBoxesToIt) {
   GroundTruthObject held = object(4, 7, {900, 500, 1000, 600});
   held.attached = true;
   h.push("ground_truth", truth({held}), Timestamp(2));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto out = h.values<Detections>("detections");
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(out[0].image_width, 960);
@@ -89,7 +89,7 @@ TEST(GtDetections, JitterIsSeededUnbiasedAndHasTheRequestedSigma) {
              truth({object(1, 1, {900, 400, 980, 560}), object(2, 2, {500, 400, 560, 500})},
                    static_cast<std::uint64_t>(f)),
              Timestamp(f + 1));
-    EXPECT_TRUE(h.run().is_ok());
+    EXPECT_EQ(h.run(), Status::ok());
     return h.values<Detections>("detections");
   };
   const auto a = run("{jitter_px: 3, seed: 4}");

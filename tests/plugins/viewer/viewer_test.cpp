@@ -94,7 +94,7 @@ TEST(Viewer, DrawsBoxesAndWritesEveryNthFrameAsJpeg) {
   t.X_BT.position_m = {0.72, 0.35, 0.07};
   h.push("target", t, Timestamp(0));
   for (int i = 0; i < 5; ++i) h.push("image", grey(640, 360), Timestamp(i * 1000 + 1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
 
   const auto out = h.values<Image>("annotated");
   ASSERT_EQ(out.size(), 5U);
@@ -202,7 +202,7 @@ TEST(Viewer, RefusesImagesItCannotShow) {
 TEST(Viewer, OffByDefault) {
   NodeHarness h("viewer", "{}", options());
   h.push("image", grey(64, 36), Timestamp(1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.outputs("annotated").size(), 1U);
 }
 

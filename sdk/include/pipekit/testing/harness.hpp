@@ -5,7 +5,7 @@
 //
 //   pipekit::testing::NodeHarness h("passthrough");
 //   h.push("in", std::int64_t{7}, pipekit::Timestamp(1000));
-//   ASSERT_TRUE(h.run().is_ok());
+//   ASSERT_EQ(h.run(), pipekit::Status::ok());
 //   EXPECT_EQ(h.values<std::int64_t>("out"), std::vector<std::int64_t>{7});
 
 #include <cstdint>

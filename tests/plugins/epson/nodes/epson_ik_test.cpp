@@ -35,7 +35,7 @@ TEST(EpsonIk, ReachableTargetGivesJointsWhoseForwardKinematicsIsTheTarget) {
   const std::vector<Eigen::Isometry3d> targets = {tool_down(0.45, 0.45, 0.15), tool_down(0.6, 0.2, 0.1),
                                                   kinematics().forward(deg({-30, -40, 110, 0, -70, 0}))};
   for (std::size_t i = 0; i < targets.size(); ++i) h.push("target", tool_target(i + 1, targets[i]), Timestamp(10 * (i + 1)));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto joints = h.values<JointTarget>("joints");
   ASSERT_EQ(joints.size(), targets.size());
   EXPECT_TRUE(h.outputs("result").empty());
@@ -55,7 +55,7 @@ TEST(EpsonIk, ReachableTargetGivesJointsWhoseForwardKinematicsIsTheTarget) {
 TEST(EpsonIk, UnreachableTargetIsRejectedWithTheReason) {
   NodeHarness h("epson_ik", ik_params());
   h.push("target", tool_target(7, tool_down(3.0, 0.0, 0.5)), Timestamp(1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_TRUE(h.outputs("joints").empty());
   const auto results = h.values<MotionResult>("result");
   ASSERT_EQ(results.size(), 1u);
@@ -72,7 +72,7 @@ TEST(EpsonIk, NonFinitePoseIsRejected) {
   ToolTarget zero = tool_target(2, tool_down(0.45, 0.45, 0.15));
   zero.X_BT.orientation = Quat{0, 0, 0, 0};
   h.push("target", zero, Timestamp(2));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto results = h.values<MotionResult>("result");
   ASSERT_EQ(results.size(), 2u);
   EXPECT_EQ(results[0].reason, "invalid input: the target pose is not finite");
@@ -86,7 +86,7 @@ TEST(EpsonIk, TargetBelowTheTableIsRejectedByTheSafetyCheck) {
   ToolTarget fast = tool_target(4, tool_down(0.45, 0.45, 0.15));
   fast.speed_fraction = 1.5;
   h.push("target", fast, Timestamp(2));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_TRUE(h.outputs("joints").empty());
   const auto results = h.values<MotionResult>("result");
   ASSERT_EQ(results.size(), 2u);
@@ -99,7 +99,7 @@ TEST(EpsonIk, TargetBelowTheTableIsRejectedByTheSafetyCheck) {
 TEST(EpsonIk, WorkspaceParametersApply) {
   NodeHarness h("epson_ik", ik_params("workspace_max_m: [0.5, 0.95, 1.3]"));
   h.push("target", tool_target(1, tool_down(0.6, 0.2, 0.1)), Timestamp(1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto results = h.values<MotionResult>("result");
   ASSERT_EQ(results.size(), 1u);
   EXPECT_THAT(results[0].reason, HasSubstr("the tool point (0.6000, 0.2000, 0.1000) m is outside the workspace x "
@@ -118,7 +118,7 @@ TEST(EpsonIk, LatchedStateChoosesTheBranch) {
     NodeHarness h("epson_ik", ik_params(), options);
     h.push("state", state_at(current), Timestamp(1));
     h.push("target", tool_target(1, X), Timestamp(2));
-    ASSERT_TRUE(h.run().is_ok());
+    ASSERT_EQ(h.run(), Status::ok());
     const auto joints = h.values<JointTarget>("joints");
     ASSERT_EQ(joints.size(), 1u);
     EXPECT_LT(max_abs_diff(joints[0].joints_rad, current), 1e-9);
@@ -129,7 +129,7 @@ TEST(EpsonIk, InitialJointsStandInForTheState) {
   const Joints b = deg({-60, -20, 100, 190, 60, 200});
   NodeHarness h("epson_ik", ik_params("initial_joints_deg: [-60, -20, 100, 190, 60, 200]"));
   h.push("target", tool_target(1, kinematics().forward(b)), Timestamp(1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto joints = h.values<JointTarget>("joints");
   ASSERT_EQ(joints.size(), 1u);
   EXPECT_LT(max_abs_diff(joints[0].joints_rad, b), 1e-9);
@@ -143,7 +143,7 @@ TEST(EpsonIk, RejectsAStateWithTheWrongJointCount) {
   s.joints_rad.pop_back();
   h.push("state", s, Timestamp(1));
   h.push("target", tool_target(1, tool_down(0.45, 0.45, 0.15)), Timestamp(2));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto results = h.values<MotionResult>("result");
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].reason, "invalid input: the robot state has 5 joints, the arm has 6");
@@ -153,7 +153,7 @@ TEST(EpsonIk, ToolOverrideChangesTheSolution) {
   NodeHarness h("epson_ik", ik_params("tool_xyz_m: [0, 0, 0.2]"));
   const Eigen::Isometry3d X = tool_down(0.45, 0.45, 0.15);
   h.push("target", tool_target(1, X), Timestamp(1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto joints = h.values<JointTarget>("joints");
   ASSERT_EQ(joints.size(), 1u);
   ModelLoad load = load_robot_model(robot_file());
@@ -180,7 +180,7 @@ TEST(EpsonIk, ChainsTargetsThatNoStateHasReportedYet) {
   h.push("target", tool_target(2, X), Timestamp(4));   // still from target 1's b
   h.push("state", state_at(a, 2), Timestamp(5));       // the robot reports target 2, at a
   h.push("target", tool_target(3, X), Timestamp(6));   // from a: a
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto joints = h.values<JointTarget>("joints");
   ASSERT_EQ(joints.size(), 3u);
   EXPECT_LT(max_abs_diff(joints[0].joints_rad, b), 1e-9);
@@ -191,7 +191,7 @@ TEST(EpsonIk, ChainsTargetsThatNoStateHasReportedYet) {
 TEST(EpsonIk, FindsTheShippedModelWithoutTheRobotParameter) {
   NodeHarness h("epson_ik");
   h.push("target", tool_target(1, tool_down(0.45, 0.45, 0.15)), Timestamp(1));
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(h.outputs("joints").size(), 1u);
 }
 

@@ -88,7 +88,7 @@ TEST(EpsonRcDriver, TargetOutsideTheWorkspaceNeverReachesTheController) {
   Joints wrong = pick();
   wrong[2] = std::numeric_limits<double>::quiet_NaN();
   h->push("target", joint_target(6, wrong), Timestamp(2));
-  ASSERT_TRUE(h->run().is_ok());
+  ASSERT_EQ(h->run(), Status::ok());
   const auto states = h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 3u);
   EXPECT_EQ(states[1].last_id, 5u);
@@ -109,7 +109,7 @@ TEST(EpsonRcDriver, ReconnectsWhenTheLinkDropsMidMotion) {
   faults.drop_after_commands = 6;
   sim->set_faults(faults);
   h->push("target", joint_target(9, pick()), Timestamp(1));
-  ASSERT_TRUE(h->run().is_ok());
+  ASSERT_EQ(h->run(), Status::ok());
   const auto states = h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 2u);
   EXPECT_EQ(states[1].last_outcome, MotionOutcome::kDone) << states[1].message;
@@ -156,7 +156,7 @@ TEST(EpsonRcDriver, ControllerErrorRepliesFailTheMotionWithTheirMeaning) {
   Joints inside = home();
   inside[0] = 5 * kDeg;
   h->push("target", joint_target(2, inside), Timestamp(2));
-  ASSERT_TRUE(h->run().is_ok());
+  ASSERT_EQ(h->run(), Status::ok());
   const auto states = h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 3u);
   EXPECT_EQ(states[1].last_outcome, MotionOutcome::kFailed);
@@ -197,7 +197,7 @@ TEST(EpsonRcDriver, AMoveThatOutlastsItsTimeoutIsAborted) {
   auto h = driver(*sim, "motion_timeout_s: 0.05");
   h->push("target", joint_target(1, pick()), Timestamp(1));
   h->push("target", joint_target(2, home()), Timestamp(2));
-  ASSERT_TRUE(h->run().is_ok());
+  ASSERT_EQ(h->run(), Status::ok());
   const auto states = h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 3u);
   EXPECT_EQ(states[1].last_outcome, MotionOutcome::kFailed);
@@ -243,7 +243,7 @@ TEST(EpsonRcDriver, StopTurnsTheMotorsOffAndLogsOut) {
   auto sim = start_sim();
   auto h = driver(*sim);
   h->push("target", joint_target(1, pick()), Timestamp(1));
-  ASSERT_TRUE(h->run().is_ok());
+  ASSERT_EQ(h->run(), Status::ok());
   EXPECT_FALSE(sim->motors_on());
   EXPECT_FALSE(sim->logged_in());
   const auto log = sim->command_log();
@@ -269,7 +269,7 @@ TEST(EpsonRcDriver, AControllerInErrorStopsTheStartUnlessResetIsAllowed) {
     sim->raise_error(4001);
     auto h = driver(*sim, "reset_on_start: true");
     h->push("target", joint_target(1, pick()), Timestamp(1));
-    ASSERT_TRUE(h->run().is_ok());
+    ASSERT_EQ(h->run(), Status::ok());
     EXPECT_EQ(count_with(sim->command_log(), "$Reset"), 1);
     expect_at(*sim, pick());
   }
@@ -279,7 +279,7 @@ TEST(EpsonRcDriver, EveryPollReadsTheStatusAndEmitsTheState) {
   auto sim = start_sim();
   auto h = driver(*sim, "", {"target"});
   for (int i = 0; i < 3; ++i) h->push("poll", std::int64_t{i}, Timestamp(10 + i));
-  ASSERT_TRUE(h->run().is_ok());
+  ASSERT_EQ(h->run(), Status::ok());
   const auto states = h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 4u);
   for (const RobotState& s : states) {

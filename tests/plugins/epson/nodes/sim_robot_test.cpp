@@ -62,7 +62,7 @@ struct SimRun {
 
 TEST(SimRobot, StartPutsTheArmIntoTheWorldAndEmitsTheState) {
   SimRun run;
-  ASSERT_TRUE(run.h->run().is_ok());
+  ASSERT_EQ(run.h->run(), Status::ok());
   const auto arms = run.world->arms();
   ASSERT_EQ(arms.size(), 1u);
   EXPECT_TRUE(arms[0].valid);
@@ -81,7 +81,7 @@ TEST(SimRobot, MovesAlongThePathInSmallStepsAtRatedSpeed) {
   const Joints target = joints_for(tool_down(0.45, 0.45, 0.15));
   const double fraction = 0.5;
   run.h->push("target", joint_target(11, target, fraction, "approach"), Timestamp(5));
-  ASSERT_TRUE(run.h->run().is_ok());
+  ASSERT_EQ(run.h->run(), Status::ok());
 
   const auto arms = run.world->arms();
   ASSERT_GT(arms.size(), 20u);
@@ -145,7 +145,7 @@ TEST(SimRobot, RejectedTargetLeavesTheWorldUntouched) {
   JointTarget short_target = joint_target(5, home());
   short_target.joints_rad.resize(5);
   run.h->push("target", short_target, Timestamp(3));
-  ASSERT_TRUE(run.h->run().is_ok());
+  ASSERT_EQ(run.h->run(), Status::ok());
   EXPECT_EQ(run.world->arms().size(), 1u);  // start() only
   const auto states = run.h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 4u);
@@ -168,7 +168,7 @@ TEST(SimRobot, PathLeavingTheWorkspaceIsRejected) {
   for (int i = 0; i < 6; ++i) initial += (i ? ", " : "") + std::to_string(start[i] / kDeg);
   SimRun run(initial + "]");
   run.h->push("target", joint_target(8, target), Timestamp(1));
-  ASSERT_TRUE(run.h->run().is_ok());
+  ASSERT_EQ(run.h->run(), Status::ok());
   const auto states = run.h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 2u);
   EXPECT_EQ(states[1].last_outcome, MotionOutcome::kRejected);
@@ -182,7 +182,7 @@ TEST(SimRobot, RealTimeScaleWaitsAlongThePathAndArrivesTheSame) {
   SimRun run("time_scale: 0.001");
   const Joints target = joints_for(tool_down(0.45, 0.45, 0.15));
   run.h->push("target", joint_target(1, target), Timestamp(1));
-  ASSERT_TRUE(run.h->run().is_ok());
+  ASSERT_EQ(run.h->run(), Status::ok());
   const auto states = run.h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 2u);
   EXPECT_EQ(states[1].last_outcome, MotionOutcome::kDone);
@@ -192,7 +192,7 @@ TEST(SimRobot, RealTimeScaleWaitsAlongThePathAndArrivesTheSame) {
 TEST(SimRobot, EveryPollEmitsTheState) {
   SimRun run("", {"target"});
   for (int i = 0; i < 3; ++i) run.h->push("poll", std::int64_t{i}, Timestamp(10 + i));
-  ASSERT_TRUE(run.h->run().is_ok());
+  ASSERT_EQ(run.h->run(), Status::ok());
   const auto states = run.h->values<RobotState>("state");
   ASSERT_EQ(states.size(), 4u);
   for (const RobotState& s : states) EXPECT_LT(max_abs_diff(s.joints_rad, home()), 1e-12);
@@ -205,7 +205,7 @@ TEST(SimRobot, TargetsAndPollsEachWakeTheNodeInTimestampOrder) {
   run.h->push("poll", std::int64_t{0}, Timestamp(5));
   run.h->push("target", joint_target(1, target), Timestamp(10));
   run.h->push("poll", std::int64_t{1}, Timestamp(15));
-  ASSERT_TRUE(run.h->run().is_ok());
+  ASSERT_EQ(run.h->run(), Status::ok());
   const auto& states = run.h->outputs("state");
   ASSERT_EQ(states.size(), 4u);  // start(), poll, target, poll
   EXPECT_EQ(states[1].timestamp(), Timestamp(5));
@@ -222,7 +222,7 @@ TEST(SimRobot, NeverSleepsInADeterministicRun) {
   target[0] = 1.0;  // about a second of motion, a hundred seconds at this time scale
   run.h->push("target", joint_target(1, target), Timestamp(10));
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(run.h->run().is_ok());
+  ASSERT_EQ(run.h->run(), Status::ok());
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
   EXPECT_EQ(run.h->values<RobotState>("state").back().last_outcome, MotionOutcome::kDone);
 }

@@ -275,7 +275,7 @@ TEST_F(ArduinoGripperTest, WaitsForTheServoBeforeReportingDone) {
   h.push("command", move_cmd(1, 70), Timestamp(1));   // from unknown: the whole range, 160 deg
   h.push("command", move_cmd(2, 130), Timestamp(2));  // 60 deg
   const auto begin = Clock::now();
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   const auto elapsed = Clock::now() - begin;
   // At least (160 + 60) / 600 s + 2 x 0.05 s of motion; the board acknowledges at once.
   EXPECT_GE(elapsed, 466ms);

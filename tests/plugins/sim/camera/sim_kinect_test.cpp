@@ -82,7 +82,7 @@ TEST(SimKinect, TheSameSeedGivesTheSameFrames) {
   auto run = [](const std::string& seed) {
     NodeHarness h("sim_kinect", params("frames: 2, seed: " + seed + ", blur_sigma_px: 0.7"));
     h.provide<World>("world", world_with_cans());
-    EXPECT_TRUE(h.run().is_ok());
+    EXPECT_EQ(h.run(), Status::ok());
     return std::pair{h.values<Image>("color"), h.values<Image>("depth")};
   };
   const auto a = run("5"), b = run("5"), c = run("6");
@@ -98,7 +98,7 @@ TEST(SimKinect, ScattersTheWorldEveryNFramesWithSeedPlusFrame) {
   NodeHarness h("sim_kinect", params("frames: 5, seed: 100, scatter_every: 2"));
   auto world = world_with_cans();
   h.provide<World>("world", world);
-  ASSERT_TRUE(h.run().is_ok());
+  ASSERT_EQ(h.run(), Status::ok());
   EXPECT_EQ(world->scatter_seeds, (std::vector<std::uint64_t>{100, 102, 104}));
 }
 
