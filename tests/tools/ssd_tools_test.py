@@ -117,6 +117,82 @@ class Loss(unittest.TestCase):
         self.assertEqual(used, 4 * n_pos)
 
 
+class FixedDraws:
+    """Stands in for a numpy Generator: uniform(lo, hi) returns lo + f (hi - lo) for the next f."""
+
+    def __init__(self, *fractions):
+        self.fractions = list(fractions)
+
+    def uniform(self, lo, hi):
+        return lo + self.fractions.pop(0) * (hi - lo)
+
+
+def table_with(rects, size=(100, 80)):
+    """A flat table-coloured image with solid rectangles (x1, y1, x2, y2, colour) on it."""
+    W, H = size
+    img = np.full((H, W, 3), (200, 180, 150), np.uint8)
+    for x1, y1, x2, y2, colour in rects:
+        img[y1:y2, x1:x2] = colour
+    return img
+
+
+class Occlusion(unittest.TestCase):
+    W, H = 100, 80
+
+    def norm(self, x1, y1, x2, y2):
+        return np.array([x1 / self.W, y1 / self.H, x2 / self.W, y2 / self.H], np.float32)
+
+    def test_the_object_mask_is_what_differs_from_around_the_box(self):
+        # An L-shaped object in the box 10..20 x 5..15, its edges on all four sides of the box.
+        img = table_with([(10, 5, 20, 10, (20, 30, 40)), (10, 10, 14, 15, (20, 30, 40))])
+        mask = train.object_mask(img, 10, 5, 20, 15)
+        self.assertEqual(mask.shape, (10, 10))
+        self.assertEqual(int(mask.sum()), 50 + 20)
+        self.assertTrue(mask[:5].all() and mask[5:, :4].all() and not mask[5:, 4:].any())
+
+    def test_a_pasted_object_trims_the_hidden_rows_and_is_a_new_box(self):
+        # Target 20..40 x 10..50 (40 rows); donor object 30 x 20 px, pasted at x 15 ... 45 and from
+        # y 40 down: it hides the last 10 rows across the target's whole width.
+        img = table_with([(20, 10, 40, 50, (0, 0, 255))])
+        donor = table_with([(50, 30, 80, 50, (0, 255, 0))])
+        boxes = np.stack([self.norm(20, 10, 40, 50)])
+        labels = np.array([3])
+        rng = FixedDraws(16 / 35, 10 / 12)  # left edge at x = 15 (of -1 ... 34), top at y = 40 (of 30 ... 42)
+        out, b, lab = train.paste_occluder(img, boxes, labels, donor, self.norm(50, 30, 80, 50), 5, 0, rng)
+        np.testing.assert_array_equal(out[40:50, 15:45], donor[30:40, 50:80])
+        np.testing.assert_array_equal(out[10:40, 20:40], img[10:40, 20:40])
+        self.assertEqual(lab.tolist(), [3, 5])
+        np.testing.assert_allclose(b[0] * [self.W, self.H, self.W, self.H], [20, 10, 40, 40], atol=1e-4)
+        np.testing.assert_allclose(b[1] * [self.W, self.H, self.W, self.H], [15, 40, 45, 60], atol=1e-4)
+
+    def test_an_object_hidden_more_than_half_is_ignored_not_taught_as_background(self):
+        img = table_with([(20, 10, 40, 50, (0, 0, 255))])
+        donor = table_with([(10, 10, 50, 60, (0, 255, 0))])  # 40 x 50 px: wider than the target
+        boxes = np.stack([self.norm(20, 10, 40, 50)])
+        rng = FixedDraws(0.5, 18 / 42)  # top edge at y = 18 (of 0 ... 42): 32 of 40 rows hidden
+        _, b, lab = train.paste_occluder(img, boxes, np.array([3]), donor, self.norm(10, 10, 50, 60), 5, 0, rng)
+        self.assertEqual(lab.tolist(), [-1, 5])
+
+    def test_a_donor_box_without_an_object_changes_nothing(self):
+        img = table_with([(20, 10, 40, 50, (0, 0, 255))])
+        donor = table_with([])
+        boxes = np.stack([self.norm(20, 10, 40, 50)])
+        out, b, lab = train.paste_occluder(img, boxes, np.array([3]), donor, self.norm(50, 30, 80, 50), 5, 0,
+                                           FixedDraws(0.5, 0.5))
+        self.assertIs(out, img)
+        self.assertEqual(lab.tolist(), [3])
+
+    def test_bad_options_are_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            data = os.path.join(tmp, "voc")
+            write_dataset(data, n=1)
+            with self.assertRaisesRegex(train.ConfigError, r"--occlude must be a probability, 0 ... 1 \(got 1.5\)"):
+                train.train(train.parse_args(["--data", data, "--out", tmp, "--occlude", "1.5"]), lambda s: None)
+            with self.assertRaisesRegex(train.ConfigError, r"--init: .*nope.pt does not exist"):
+                train.train(train.parse_args(["--data", data, "--out", tmp, "--init", os.path.join(tmp, "nope.pt")]),
+                            lambda s: None)
+
+
 class TrainAndExport(unittest.TestCase):
     def test_short_run_writes_a_model_opencv_runs_like_torch(self):
         with tempfile.TemporaryDirectory() as tmp:

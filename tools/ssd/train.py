@@ -130,13 +130,99 @@ def fmt_time(s: float) -> str:
 
 # ------------------------------------------------------------------------------------ data
 
+def object_mask(image: np.ndarray, x1: int, y1: int, x2: int, y2: int, ring: int = 3,
+                threshold: float = 40.0) -> np.ndarray:
+    """Pixels of the box [x1, x2) x [y1, y2) of `image` that are the object, not the table behind it:
+    those further (sum of absolute channel differences) than `threshold` from the median colour of a
+    `ring`-pixel band just outside the box. A dataset box is the tight extent of the object's visible
+    pixels, so the band is what surrounds the object; the simulated table is one flat colour, so this
+    is the object's silhouette to within a pixel or two."""
+    H, W = image.shape[:2]
+    X1, Y1, X2, Y2 = max(x1 - ring, 0), max(y1 - ring, 0), min(x2 + ring, W), min(y2 + ring, H)
+    band = np.ones((Y2 - Y1, X2 - X1), bool)
+    band[y1 - Y1:y2 - Y1, x1 - X1:x2 - X1] = False
+    if x2 - x1 < 3 or y2 - y1 < 3 or not band.any():
+        return np.zeros((max(y2 - y1, 0), max(x2 - x1, 0)), bool)
+    background = np.median(image[Y1:Y2, X1:X2][band].astype(np.int32), axis=0)
+    return np.abs(image[y1:y2, x1:x2].astype(np.int32) - background).sum(axis=2) > threshold
+
+
+def paste_occluder(img: np.ndarray, boxes: np.ndarray, labels: np.ndarray, donor: np.ndarray,
+                   donor_box: np.ndarray, donor_label: int, target: int, rng: np.random.Generator,
+                   min_visible: float = 0.5):
+    """Occlusion augmentation: pastes the object in `donor_box` of image `donor` (its silhouette,
+    object_mask) over part of box `target` of `img`, as an object standing in front of it would hide
+    it from the camera above: its lower part, or one side. Boxes are normalised [x1, y1, x2, y2];
+    images HxWx3 uint8 of one size. Returns the new image, boxes and labels:
+    - every box loses the rows and columns the paste hides across (almost) its whole width or height,
+      as the dataset's boxes are the extents of the visible pixels;
+    - a box less than `min_visible` visible (by area of the paste inside it) gets label -1: its
+      matched priors are ignored, as the dataset's difficult boxes are;
+    - the pasted object is a new box of `donor_label` (-1 when mostly off the image).
+    Returns the inputs unchanged when the donor has no silhouette to paste."""
+    H, W = img.shape[:2]
+    dx1, dy1, dx2, dy2 = (np.round(donor_box * [W, H, W, H])).astype(int)
+    dx1, dy1, dx2, dy2 = max(dx1, 0), max(dy1, 0), min(dx2, W), min(dy2, H)
+    crop = donor[dy1:dy2, dx1:dx2]
+    mask = object_mask(donor, dx1, dy1, dx2, dy2)
+    if mask.sum() < 0.2 * mask.size or mask.size == 0:
+        return img, boxes, labels
+    ch, cw = mask.shape
+    tx1, ty1, tx2, ty2 = boxes[target] * [W, H, W, H]
+    tw, th = tx2 - tx1, ty2 - ty1
+    # Standing in front of the target, the occluder's foot is lower in the image than the target's:
+    # its bottom edge at or below the target's, its top edge anywhere from there up to 20 % below the
+    # target's top (a short object hides the target's lower part, a tall one a whole side). Its left
+    # edge lets it overlap the target by 30 ... 100 % of the narrower width.
+    px = int(round(rng.uniform(tx1 - 0.7 * cw, tx2 - 0.3 * min(cw, tw))))
+    lowest = ty1 + 0.8 * th
+    py = int(round(rng.uniform(min(ty2 - ch, lowest), lowest)))
+    x0, y0 = max(px, 0), max(py, 0)
+    x1, y1 = min(px + cw, W), min(py + ch, H)
+    if x1 <= x0 or y1 <= y0:
+        return img, boxes, labels
+    sub = mask[y0 - py:y1 - py, x0 - px:x1 - px]
+    covered = np.zeros((H, W), bool)
+    covered[y0:y1, x0:x1] = sub
+    out = img.copy()
+    out[covered] = crop[y0 - py:y1 - py, x0 - px:x1 - px][sub]
+
+    new_boxes, new_labels = [], []
+    for b, lab in zip(boxes, labels):
+        bx1, by1, bx2, by2 = np.clip(np.round(b * [W, H, W, H]).astype(int), 0, [W, H, W, H])
+        region = covered[by1:by2, bx1:bx2]
+        if region.size == 0:
+            new_boxes.append(b)
+            new_labels.append(lab)
+            continue
+        hidden_rows = np.flatnonzero(region.mean(axis=1) < 0.9)   # rows with something left in view
+        hidden_cols = np.flatnonzero(region.mean(axis=0) < 0.9)
+        visible = 1.0 - region.mean()
+        if len(hidden_rows) == 0 or len(hidden_cols) == 0 or visible < min_visible:
+            new_boxes.append(b)
+            new_labels.append(-1 if lab != 0 else lab)
+            continue
+        nb = np.array([bx1 + hidden_cols[0], by1 + hidden_rows[0], bx1 + hidden_cols[-1] + 1,
+                       by1 + hidden_rows[-1] + 1], np.float32) / [W, H, W, H]
+        new_boxes.append(nb.astype(np.float32))
+        new_labels.append(lab)
+    ys, xs = np.nonzero(covered)
+    pasted = np.array([xs.min(), ys.min(), xs.max() + 1, ys.max() + 1], np.float32) / [W, H, W, H]
+    inside = covered.sum() / mask.sum()
+    new_boxes.append(pasted.astype(np.float32))
+    new_labels.append(donor_label if inside >= min_visible else -1)
+    return out, np.asarray(new_boxes, np.float32).reshape(-1, 4), np.asarray(new_labels, labels.dtype)
+
+
 class TrainData:
     """The split's images (uint8, network size and channel order) with their boxes in normalised
-    network-input coordinates; random translation and photometric jitter per batch."""
+    network-input coordinates; per batch, occlusion by an object pasted from another image
+    (paste_occluder, with probability `occlude`), random translation and photometric jitter."""
 
     def __init__(self, ds: voc.VocDataset, images: np.ndarray, pre: voc.Preprocess, priors: torch.Tensor,
-                 variances, max_shift_px: int, jitter: float, seed: int):
+                 variances, max_shift_px: int, jitter: float, seed: int, occlude: float = 0.0):
         self.images = images
+        self.occlude = occlude
         self.pre = pre
         self.priors = priors
         self.variances = variances
@@ -154,7 +240,7 @@ class TrainData:
             self.boxes.append(b)
             self.labels.append(lab)
         self.loc_t = self.conf_t = None
-        if max_shift_px == 0:
+        if max_shift_px == 0 and occlude == 0:
             # Without translation the targets never change: match once.
             P = priors.shape[0]
             self.loc_t = torch.empty(len(self.boxes), P, 4)
@@ -178,6 +264,8 @@ class TrainData:
             img = imgs[j]
             b = self.boxes[i].copy()
             lab = self.labels[i]
+            if augment and self.occlude > 0 and self.rng.random() < self.occlude:
+                img, b, lab = self._occlude(img, b, lab)
             if augment and self.max_shift > 0:
                 dx, dy = self.rng.integers(-self.max_shift, self.max_shift + 1, size=2)
                 canvas = np.full_like(img, 127)
@@ -199,6 +287,20 @@ class TrainData:
             loc_t.append(lt)
             conf_t.append(ct)
         return self._finish(out, torch.stack(loc_t), torch.stack(conf_t), augment)
+
+    def _occlude(self, img, b, lab):
+        """Pastes an object of another random image over one random labelled object of this one."""
+        targets = np.flatnonzero(lab > 0)
+        if len(targets) == 0:
+            return img, b, lab
+        for _ in range(8):  # a donor image with a labelled object
+            d = int(self.rng.integers(len(self.images)))
+            donors = np.flatnonzero(self.labels[d] > 0)
+            if len(donors):
+                k = int(self.rng.choice(donors))
+                return paste_occluder(img, b, lab, self.images[d], self.boxes[d][k], int(self.labels[d][k]),
+                                      int(self.rng.choice(targets)), self.rng)
+        return img, b, lab
 
     def _finish(self, out, loc_t, conf_t, augment):
         x = torch.from_numpy(self.pre.normalise(out))
@@ -292,6 +394,11 @@ def parse_args(argv):
                     help="random translation, network px (0: none, and the matching is done once)")
     ap.add_argument("--time-budget-min", type=float, default=0,
                     help="also stop after this many minutes, the schedule following elapsed time (0: no limit)")
+    ap.add_argument("--occlude", type=float, default=0.0,
+                    help="probability per image of pasting an object of another image in front of one of its "
+                         "objects (0: never)")
+    ap.add_argument("--init", help="start from this checkpoint's weights and model configuration (a fresh "
+                                   "optimiser and schedule: fine-tuning)")
     ap.add_argument("--jitter", type=float, default=0.15, help="brightness/contrast jitter (0: none)")
     ap.add_argument("--arch", help=f"backbone (known: {', '.join(ssd.ARCHS)})")
     ap.add_argument("--limit", type=int, default=0, help="use only the first N images of the split")
@@ -340,6 +447,8 @@ def train(a, log):
     torch.manual_seed(a.seed)
     if a.batch < 1 or a.epochs <= 0:
         raise ConfigError("--batch must be >= 1 and --epochs > 0")
+    if not 0.0 <= a.occlude <= 1.0:
+        raise ConfigError(f"--occlude must be a probability, 0 ... 1 (got {a.occlude})")
 
     ds = voc.VocDataset(a.data, a.split)
     ck_path = os.path.join(a.out, "checkpoint.pt")
@@ -349,6 +458,11 @@ def train(a, log):
             raise ConfigError(f"--resume: {ck_path} does not exist")
         ck = torch.load(ck_path, map_location="cpu")
         cfg = ck["config"]
+    elif a.init:
+        if not os.path.isfile(a.init):
+            raise ConfigError(f"--init: {a.init} does not exist")
+        init = torch.load(a.init, map_location="cpu")
+        cfg = init["config"]
     else:
         cfg = make_config(a, ds.classes)
     if cfg["classes"] != ds.classes:
@@ -357,6 +471,9 @@ def train(a, log):
         ds.names = ds.names[:a.limit]
         ds.samples = ds.samples[:a.limit]
     model = build_model(cfg)
+    if a.init and not a.resume:
+        model.load_state_dict(init["model"])
+        log(f"train: starting from the weights of {a.init}")
     pre = preprocess_of(cfg)
     pc = prior_config(cfg)
     priors = torch.from_numpy(ssd.make_priors(pc, cfg["input_size"]))
@@ -364,7 +481,7 @@ def train(a, log):
         f"{cfg['input_size'][0]}x{cfg['input_size'][1]}, roi {cfg['roi']}; arch {cfg['arch']}, "
         f"{sum(p.numel() for p in model.parameters())} parameters, {len(priors)} priors")
     images = voc.load_images(ds, pre, a.cache_dir or None, log=log)
-    data = TrainData(ds, images, pre, priors, cfg["variances"], a.max_shift, a.jitter, a.seed)
+    data = TrainData(ds, images, pre, priors, cfg["variances"], a.max_shift, a.jitter, a.seed, a.occlude)
 
     model = model.to(memory_format=torch.channels_last)
     opt = torch.optim.AdamW(model.parameters(), lr=a.lr, weight_decay=a.weight_decay)
