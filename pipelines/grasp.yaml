@@ -45,7 +45,8 @@ nodes:
   #                                                  depth: register.registered, info: camera.info}}
   sampler:
     type: pcl_depth_sampler
-    params: {calibration: ../configs/calib/sim_cell.yaml}
+    params: {calibration: ../configs/calib/sim_cell.yaml,
+             box_labels: [juice_box, milk_box, tea_box, biscuit_box]}
     inputs: {detections: detector.detections, depth: camera.depth, info: camera.info}
 
   localiser:

@@ -32,7 +32,8 @@ nodes:
   # with --set calibrator.output=configs/calib/real_cell.yaml; the sampler and the localiser read the same file.
   sampler:
     type: pcl_depth_sampler
-    params: {calibration: ../configs/calib/real_cell.yaml}
+    params: {calibration: ../configs/calib/real_cell.yaml,
+             box_labels: [juice_box, milk_box, tea_box, biscuit_box]}
     inputs: {detections: detector.detections, depth: camera.depth, info: camera.info}
 
   localiser:

@@ -63,7 +63,8 @@ nodes:
   # The point-cloud sampler on the raw depth image.
   sampler_pcl:
     type: pcl_depth_sampler
-    params: {calibration: ../../configs/calib/sim_cell.yaml}
+    params: {calibration: ../../configs/calib/sim_cell.yaml,
+             box_labels: [juice_box, milk_box, tea_box, biscuit_box]}
     inputs: {detections: detector.detections, depth: camera.depth, info: camera.info}
   localiser_pcl:
     type: pixel_to_base

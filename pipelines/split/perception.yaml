@@ -35,7 +35,8 @@ nodes:
 
   sampler:
     type: pcl_depth_sampler
-    params: {calibration: ../../configs/calib/sim_cell.yaml}
+    params: {calibration: ../../configs/calib/sim_cell.yaml,
+             box_labels: [juice_box, milk_box, tea_box, biscuit_box]}
     inputs: {detections: detector.detections, depth: camera.depth, info: camera.info}
 
   localiser:

@@ -39,6 +39,7 @@ void PclDepthSampler::configure(Config& cfg) {
   o.min_top_points = static_cast<int>(p.min_top_points);
   o.extent_percentile = p.extent_percentile;
   o.min_elongation = p.min_elongation;
+  o.box_labels = p.box_labels;
   o.ring_px = static_cast<int>(p.ring_px);
   o.ransac_threshold_mm = p.ransac_threshold_mm;
   o.ransac_iterations = static_cast<int>(p.ransac_iterations);

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pcl_sampling.hpp"
 #include "pipekit/node.hpp"
@@ -44,6 +45,8 @@ namespace pipekit::depth {
 ///   extent_percentile     float   0.05         the top face's extent from this percentile to 1 - it
 ///   min_elongation        float   1.15         a top face this many times longer than wide (a box) gives the
 ///                                              closing direction across it (grasp_axis_C); a round one none
+///   box_labels            list    []           labels of objects known to be boxes (the catalogue): their centre
+///                                              never comes from the circle fit; [] = the points decide
 ///   ring_px               int     20 [px]      width of the ring around each box: its table points fit the plane (ransac) and give the range offset
 ///   ransac_threshold_mm   float   5 [mm]       table: ransac, inlier distance
 ///   ransac_iterations     int     200          table: ransac
@@ -70,6 +73,7 @@ class PclDepthSampler final : public Node {
     std::int64_t min_top_points = 8;
     double extent_percentile = 0.05;
     double min_elongation = 1.15;
+    std::vector<std::string> box_labels;
     std::int64_t ring_px = 20;
     double ransac_threshold_mm = 5.0;
     std::int64_t ransac_iterations = 200;
@@ -97,6 +101,9 @@ class PclDepthSampler final : public Node {
       v.field("min_elongation", min_elongation,
               "a top face this many times longer than wide gives the gripper's closing direction across it")
           .range(1.0, 100.0);
+      v.field("box_labels", box_labels,
+              "detections of these labels are boxes: never centred by the circle fit of round objects "
+              "(a small box seen corner-on fits a circle nearly as well as a corner); [] = decided by the points");
       v.field("ring_px", ring_px, "width of the ring around each box whose table points fit the plane (ransac) and give the range offset")
           .unit("px")
           .range(4, 500);

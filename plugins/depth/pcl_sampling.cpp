@@ -29,6 +29,12 @@ namespace {
 
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// The far-rim search over a depth column: from this many rows nearer than the cluster's farthest
+/// top-face pixel to this many beyond it; a column with more pixels on the wrong side of its best step
+/// does not count.
+constexpr int kRimInsideRows = 3;
+constexpr int kRimWalkRows = 8;
+constexpr int kRimMaxWrong = 2;
 
 /// A depth point of one box: p_C [m] and its place in the box's organised grid.
 struct BoxPoint {
@@ -540,6 +546,7 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
     // between them read: half-way between their rays, at the top's height. The column's chord midpoint
     // is the axis for a round top; their trimmed mean for any centrally symmetric one.
     double v_mid = kNaN;
+    std::vector<Eigen::Vector2d> far_rim;  // (along e_v, along e_l) of each column's far rim
     ha.clear();
     hb.clear();
     if (raw) {
@@ -560,32 +567,69 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
         c.near_top = std::max(c.near_top, along);
       }
       const float background = top - std::max(3.0F * band, 0.02F);
-      auto unit = [&](std::size_t idx) {
-        const Eigen::Vector3f p(P.x_mm[idx] * 1e-3F, P.y_mm[idx] * 1e-3F, P.z_mm[idx] * 1e-3F);
-        return Eigen::Vector3f((p - ray_origin).normalized());
+      // The ray of a (fractional) depth pixel, in the colour frame from ray_origin.
+      const Eigen::Matrix3f R_CD = to_eigen(info.X_CD).linear().cast<float>();
+      auto depth_ray = [&](double u, double v) {
+        double rx = 0, ry = 0;
+        undistort(info.depth, u, v, rx, ry);
+        return Eigen::Vector3f((R_CD * Eigen::Vector3f(static_cast<float>(rx), static_cast<float>(ry), 1.0F)).normalized());
       };
+      std::vector<signed char> rim_label;
       for (int gx = 0; gx < gw; ++gx) {
         Column& c = columns[static_cast<std::size_t>(gx)];
         if (c.far_gy == std::numeric_limits<int>::max()) continue;
         const int x = gx + origin_x[b];
         const int y_top = c.far_gy + origin_y[b];
-        const std::size_t i_top = static_cast<std::size_t>(y_top) * P.width + x;
-        int y_bg = -1;
-        for (int y = y_top - 1; y >= std::max(0, y_top - 3); --y) {
+        // The far rim, from the column's pixels around and beyond the cluster's farthest top pixel:
+        // each sees the top (within band of it), the background, or neither (a flying pixel between
+        // the two, or a missing return). Missing returns at grazing incidence leave holes in a far top
+        // face, which cut the rows beyond them (9 ... 17 mm apart there) off from the cluster, and the
+        // lateral noise of the depth edge puts a top pixel beyond a background one now and then: the
+        // rim is where a step from top to background fits the column best (the fewest pixels on the
+        // wrong side; the middle of equally good places), on the top's plane.
+        const int y_near = std::min(P.height - 1, y_top + kRimInsideRows);
+        const int y_far = std::max(0, y_top - kRimWalkRows);
+        int tops = 0, backs = 0;
+        rim_label.assign(static_cast<std::size_t>(y_near - y_far + 1), 0);
+        for (int y = y_far; y <= y_near; ++y) {
           const std::size_t i = static_cast<std::size_t>(y) * P.width + x;
           if (!(P.z_mm[i] > 0.0F)) continue;
           Eigen::Vector3f p(P.x_mm[i] * 1e-3F, P.y_mm[i] * 1e-3F, P.z_mm[i] * 1e-3F);
           p -= offset * (p - ray_origin).normalized();
-          if (n.dot(p) + d < background) {
-            y_bg = y;
-            break;
+          const float h = n.dot(p) + d;
+          signed char& l = rim_label[static_cast<std::size_t>(y - y_far)];
+          if (h < background) {
+            l = -1;
+            ++backs;
+          } else if (std::fabs(h - top) <= band) {
+            l = 1;
+            ++tops;
           }
         }
-        if (y_bg < 0 || !(P.z_mm[i_top] > 0.0F)) continue;
-        const Eigen::Vector3f dir = (unit(i_top) + unit(static_cast<std::size_t>(y_bg) * P.width + x)).normalized();
+        if (tops == 0 || backs == 0) continue;
+        // A step between rows s (nearer, the top) and s - 1 (beyond, the background) has
+        // cost(s) = the background pixels at rows >= s + the top pixels at rows < s. At s = y_far every
+        // background pixel is on the wrong side; each step on moves row s - 1 beyond it.
+        int cost = backs;
+        int best = std::numeric_limits<int>::max(), s_lo = 0, s_hi = 0;
+        for (int s_row = y_far + 1; s_row <= y_near; ++s_row) {
+          const signed char l = rim_label[static_cast<std::size_t>(s_row - 1 - y_far)];
+          cost += (l > 0 ? 1 : 0) - (l < 0 ? 1 : 0);
+          if (cost < best) {
+            best = cost;
+            s_lo = s_hi = s_row;
+          } else if (cost == best) {
+            s_hi = s_row;
+          }
+        }
+        if (best > kRimMaxWrong) continue;  // too ragged to tell
+        const double rim_row = 0.5 * (s_lo + s_hi) - 0.5;  // between pixel rows s and s - 1
+        const Eigen::Vector3f dir = depth_ray(static_cast<double>(x), rim_row);
         const float t = (top - d - n.dot(ray_origin)) / n.dot(dir);
         if (!(t > 0.0F)) continue;
-        const float far = -e_v.dot(ray_origin + t * dir);
+        const Eigen::Vector3f rim = ray_origin + t * dir;
+        const float far = -e_v.dot(rim);
+        far_rim.emplace_back(e_v.dot(rim), e_l.dot(rim));
         // The near rim: the median of the column's top-band points within top_band of its nearest
         // (the side's points just below the rim and the rim's own; the nearest alone is biased by noise).
         std::vector<float>& near_pts = c.side;
@@ -836,8 +880,9 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
         det.corner_rms_mm = corner_rms * 1e3;
         det.circle_rms_mm = rms * 1e3;
         det.circle_radius_mm = r_med * 1e3;
-        if (ok && r_med > 0.005 && r_med < opt.max_radius_mm * 1e-3 && rms < 0.6 * line_rms && rms < opt.max_circle_rms_mm * 1e-3 &&
-            rms < corner_rms) {
+        const bool known_box = std::find(opt.box_labels.begin(), opt.box_labels.end(), dets.items[b].label) != opt.box_labels.end();
+        if (ok && !known_box && r_med > 0.005 && r_med < opt.max_radius_mm * 1e-3 && rms < 0.6 * line_rms &&
+            rms < opt.max_circle_rms_mm * 1e-3 && rms < corner_rms) {
           v_mid = v0 + cv;
           l_mid = l0 + cl;
           det.round = true;
@@ -867,6 +912,10 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
             (*cloud)[static_cast<std::size_t>(members[static_cast<std::size_t>(top_face[k])])].getVector3fMap();
         pts2.emplace_back(e_v.dot(q3), e_l.dot(q3));
       }
+      // The far rim, where the rim search found it: the top face's own points end short of it (the last
+      // row or two beyond a hole, or the rim row itself, are not in the cluster), which would make a box
+      // whose long side lies along the view look short along it, and close the jaws along its length.
+      pts2.insert(pts2.end(), far_rim.begin(), far_rim.end());
       std::vector<float> pu(pts2.size()), pw(pts2.size());
       auto extents = [&](double th) {
         const double c0 = std::cos(th), s0 = std::sin(th);

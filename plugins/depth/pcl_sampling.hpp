@@ -37,6 +37,7 @@ struct PclSamplingOptions {
   int min_top_points = 8;          ///< fewer top-face points: quality "few points"
   double extent_percentile = 0.05; ///< the top face's extent: from this percentile to 1 - it
   double min_elongation = 1.15;    ///< an object this many times longer than wide gives a closing direction across it
+  std::vector<std::string> box_labels;  ///< detections of these labels are boxes: no circle fit
   double rim_quantile = 0.15;      ///< other tops: the rims' extent from this quantile of the columns' rims
   double slice_mm = 8.0;           ///< round objects: the side is fitted in horizontal slices this high
   double max_radius_mm = 120.0;    ///< round objects: a larger fitted radius is not a round object

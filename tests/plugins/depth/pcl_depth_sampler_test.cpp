@@ -12,6 +12,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "pipekit/testing/harness.hpp"
@@ -505,6 +506,47 @@ TEST(PclDepthSampler, SimulatedCellAccuracyOnAFewObjects) {
   const SampleError centre = sample_error(render_cell(1, 1, 3), "center_depth_sampler", "{}");
   ASSERT_TRUE(centre.has_position);
   EXPECT_GT(centre.dx_mm, 15.0);
+}
+
+// The boxes of the grasping experiment, where it grasps them (grasp regions 3, nearest the robot and
+// farthest from the camera, and 6): their axis along the view comes from the top face's far rim, found
+// across holes and ragged rows (docs/depth.md). Before, the rim search stopped at the first hole: mean
+// |x| 7.0 mm, worst 16 mm on these eight frames.
+std::string known_boxes() {
+  return "{calibration: " + calib() + ", box_labels: [juice_box, milk_box, tea_box, biscuit_box]}";
+}
+
+TEST(PclDepthSampler, BoxesInTheGraspRegionsAreCentredAlongTheView) {
+  double sum_x = 0, worst_x = 0;
+  int n = 0;
+  for (int object : {10, 11, 12, 19})
+    for (int region : {3, 6}) {
+      const int seed = 1000 * object + 100 * region + 1;
+      const SampleError e = sample_error(render_cell_in_region(object, region, seed, seed), "pcl_depth_sampler", known_boxes());
+      SCOPED_TRACE("object " + std::to_string(object) + " region " + std::to_string(region));
+      ASSERT_TRUE(e.has_position) << e.reason;
+      EXPECT_LT(std::fabs(e.dy_mm), 5.0);
+      EXPECT_LT(std::fabs(e.dh_mm), 3.0);
+      sum_x += std::fabs(e.dx_mm);
+      worst_x = std::max(worst_x, std::fabs(e.dx_mm));
+      ++n;
+    }
+  EXPECT_LT(sum_x / n, 3.5);
+  EXPECT_LT(worst_x, 6.0);
+}
+
+// A small box seen corner-on fits a circle about as well as a corner; the circle's centre is then off
+// the box's axis. box_labels says which classes are boxes.
+TEST(PclDepthSampler, BoxLabelsKeepAKnownBoxFromTheCircleFit) {
+  for (const auto& [object, region, seed] : {std::tuple{10, 6, 10605}, std::tuple{19, 4, 19404}}) {
+    const CellFrame f = render_cell_in_region(object, region, seed, seed);
+    const SampleError by_points = sample_error(f, "pcl_depth_sampler", "{calibration: " + calib() + "}");
+    const SampleError known = sample_error(f, "pcl_depth_sampler", known_boxes());
+    SCOPED_TRACE("object " + std::to_string(object));
+    ASSERT_TRUE(by_points.has_position && known.has_position);
+    EXPECT_LT(std::fabs(known.dx_mm), 2.0);
+    EXPECT_GT(std::fabs(by_points.dx_mm), std::fabs(known.dx_mm) + 3.0) << "the circle fit took it for round";
+  }
 }
 
 }  // namespace

@@ -14,11 +14,12 @@ using pipekit::testing::NodeHarness;
 
 std::string source_file(const std::string& relative) { return std::string(PIPEKIT_SOURCE_DIR) + "/" + relative; }
 
-CellFrame render_cell(int object, int position, int seed) {
+namespace {
+
+CellFrame render(const std::string& placement, int seed) {
   HarnessOptions o;
-  o.resources_yaml = "{world: {type: sim_world, params: {scene: " + source_file("configs/scenes/paper.yaml") +
-                     ", placement: paper_position, object: " + std::to_string(object) +
-                     ", position: " + std::to_string(position) + "}}}";
+  o.resources_yaml =
+      "{world: {type: sim_world, params: {scene: " + source_file("configs/scenes/paper.yaml") + ", " + placement + "}}}";
   NodeHarness h("sim_kinect",
                 "{camera: " + source_file("configs/cameras/kinect_v2_sim.yaml") + ", frames: 1, seed: " +
                     std::to_string(seed) + "}",
@@ -42,6 +43,19 @@ CellFrame render_cell(int object, int position, int seed) {
     f.detections.items.push_back(d);
   }
   return f;
+}
+
+}  // namespace
+
+CellFrame render_cell(int object, int position, int seed) {
+  return render("placement: paper_position, object: " + std::to_string(object) + ", position: " + std::to_string(position),
+                seed);
+}
+
+CellFrame render_cell_in_region(int object, int region, int pose_seed, int seed) {
+  return render("placement: grasp_region, object: " + std::to_string(object) + ", region: " + std::to_string(region) +
+                    ", seed: " + std::to_string(pose_seed),
+                seed);
 }
 
 SampleError sample_error(const CellFrame& f, const std::string& type, const std::string& params_yaml) {

@@ -1,7 +1,8 @@
 #pragma once
 // The simulated cell for the samplers' accuracy: one object of the paper's localisation protocol at one
-// of its four positions (sim_world placement paper_position), seen by sim_kinect with every depth
-// error on; the ground truth boxes are the detections. Shared by the reduced check in
+// of its four positions (sim_world placement paper_position), or at a seeded pose in a grasp region
+// (placement grasp_region), seen by sim_kinect with every depth error on; the ground truth boxes are
+// the detections. Shared by the reduced check in
 // pcl_depth_sampler_test.cpp and the full 20 x 4 sweep (sampler_accuracy, docs/depth.md).
 
 #include <string>
@@ -23,6 +24,10 @@ struct CellFrame {
 
 /// Renders object `object` (1 ... 20) at paper position `position` (1 ... 4), camera seed `seed`.
 CellFrame render_cell(int object, int position, int seed);
+
+/// Renders object `object` at a seeded pose in grasp region `region` (1 ... 6; sim_world placement
+/// grasp_region, pose seed `pose_seed`), camera seed `seed`.
+CellFrame render_cell_in_region(int object, int region, int pose_seed, int seed);
 
 /// Errors of one sampler's sample against the ground truth, in the robot base [mm] (NaN: none).
 struct SampleError {
