@@ -47,15 +47,25 @@ TEST_F(Grasp, AStopInTheMiddleOfAPickSendsNothingMore) {
 }
 
 TEST_F(Grasp, CtrlCDuringARealTimeMotionStopsTheArmWhereItIs) {
-  // Real time: the simulated arm takes its motions' durations. SIGINT after 4 s lands during the first
-  // pick (the first frames and the approach take about that long on a loaded machine: either way the
-  // run must stop cleanly with exit 130 and the summary).
+  // Real time: the simulated arm takes its motions' durations (the first approach about 0.6 s). SIGINT
+  // 0.1 s after the sequencer has sent it lands during that motion, however long the first frames took
+  // on a loaded machine; the run must stop cleanly with exit 130 and the summary.
+  const fs::path log = dir_ / "run.log";
   const Process p = pipe_run(pipeline("grasp.yaml") + " --set robot.time_scale=1 --set gripper.time_scale=1 --set view.folder=" +
-                             (dir_ / "view").string() + " 2>&1 & p=$!; sleep 4; kill -INT $p; wait $p");
+                             (dir_ / "view").string() + " > " + log.string() + " 2>&1 & p=$!; for i in $(seq 1200); do grep -q 'approach (command' " +
+                             log.string() + " && break; sleep 0.05; done; sleep 0.1; kill -INT $p; wait $p; st=$?; cat " +
+                             log.string() + "; exit $st");
   EXPECT_EQ(p.status, 130) << p.output;
   EXPECT_THAT(p.output, HasSubstr("SIGINT received, stopping"));
   EXPECT_THAT(p.output, HasSubstr("no further commands"));
   EXPECT_THAT(p.output, HasSubstr("summary: "));
+  // Stopped during a motion (most of a real-time pick is motion): the arm says where it stopped.
+  bool in_motion = false;
+  for (const char* step : {"approach", "descend", "lift", "carry", "home", "retreat"})
+    in_motion = in_motion || p.output.find(std::string("during step '") + step + "'") != std::string::npos;
+  if (in_motion) {
+    EXPECT_THAT(p.output, HasSubstr("the run stopped during the motion; the arm stopped at ("));
+  }
 }
 
 TEST_F(Grasp, TheRealCellsPipelineValidates) {

@@ -95,6 +95,7 @@ Status SimRobot::process(Context& ctx) {
       } else {
         last_outcome_ = MotionOutcome::kFailed;
         message_ = "the run stopped during the motion; the arm stopped at " + format_joints_deg(q_);
+        ctx.log(LogLevel::kWarning, "target " + std::to_string(target->id) + ": " + message_);
       }
     }
     emit_state(ctx, state());
