@@ -10,6 +10,6 @@ resources:
 nodes:
   camera: {type: sim_kinect, params: {camera: ../../configs/cameras/kinect_v2_sim.yaml, frames: 300, fps: 1000}}
   detector: {type: ssd_detector, params: {model_config: ../../models/tabletop20_ssd/detector.yaml}, inputs: {image: camera.color}}
-  sampler: {type: pcl_depth_sampler, params: {calibration: ../../configs/calib/sim_cell.yaml}, inputs: {detections: detector.detections, depth: camera.depth, info: camera.info}}
+  sampler: {type: pcl_depth_sampler, params: {calibration: ../../configs/calib/sim_cell.yaml, box_labels: [juice_box, milk_box, tea_box, biscuit_box]}, inputs: {detections: detector.detections, depth: camera.depth, info: camera.info}}
   localiser: {type: pixel_to_base, params: {calibration: ../../configs/calib/sim_cell.yaml}, inputs: {samples: sampler.samples}}
   sink: {type: null_sink, inputs: {in: localiser.objects}}
