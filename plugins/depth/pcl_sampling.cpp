@@ -541,10 +541,9 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
     std::vector<float> tmp = hb;
     double l_mid = 0.5 * (static_cast<double>(quantile(tmp, q)) + quantile(hb, 1.0 - q));
     // Along the view, per depth column: the near rim is where the side meets the top (the side's points
-    // just below the top, exact in x and y on a vertical side), the far rim lies between the farthest
-    // top-face pixel and the first pixel beyond it that sees the background, whatever the flying pixels
-    // between them read: half-way between their rays, at the top's height. The column's chord midpoint
-    // is the axis for a round top; their trimmed mean for any centrally symmetric one.
+    // just below the top, exact in x and y on a vertical side), the far rim where the column steps from
+    // the top to the background (below), at the top's height. The column's chord midpoint is the axis
+    // for a round top; their trimmed mean for any centrally symmetric one.
     double v_mid = kNaN;
     std::vector<Eigen::Vector2d> far_rim;  // (along e_v, along e_l) of each column's far rim
     ha.clear();
