@@ -1,5 +1,5 @@
 # Tests of the experiments plugin through the SDK harness: the oracle detector, the localisation
-# and grasping protocols (against fake worlds that record what the nodes do to them) and the
+# and grasping protocols (against recording_world.hpp, a world that records what the nodes do to it) and the
 # evaluations (known answers, the files they write, the thresholds that fail a run).
 find_package(GTest REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -15,6 +14,7 @@
 #include "pipekit/sim/world.hpp"
 #include "pipekit/testing/harness.hpp"
 #include "pipekit/types/vision.hpp"
+#include "recording_world.hpp"
 
 namespace pipekit::experiments::test {
 namespace {
@@ -26,52 +26,21 @@ const std::string kScene = std::string(PIPEKIT_SOURCE_DIR) + "/configs/scenes/pa
 
 /// The paper scene's 20 objects (ids 100 + class), heights from its catalogue, as the sim world holds
 /// them; records every place_object().
-class SceneWorld final : public sim::World {
- public:
-  explicit SceneWorld(std::string scene_file = kScene) {
-    auto s = std::make_shared<sim::WorldSnapshot>();
-    s->scene_file = std::move(scene_file);
-    const sim::SceneLoad load = sim::load_scene(kScene);
-    for (int k = 1; k <= 20; ++k) {
-      sim::ObjectState o;
-      o.id = 100 + k;
-      o.class_id = k;
-      o.label = load.scene->catalogue.find(k)->label;
-      o.height_m = load.scene->catalogue.find(k)->height_m;
-      s->objects.push_back(o);
-    }
-    snap_ = s;
+std::shared_ptr<RecordingWorld> scene_world(std::string scene_file = kScene) {
+  const sim::SceneLoad load = sim::load_scene(kScene);
+  std::vector<sim::ObjectState> objects;
+  for (int k = 1; k <= 20; ++k) {
+    sim::ObjectState o;
+    o.id = 100 + k;
+    o.class_id = k;
+    o.label = load.scene->catalogue.find(k)->label;
+    o.height_m = load.scene->catalogue.find(k)->height_m;
+    objects.push_back(o);
   }
-  std::shared_ptr<const sim::WorldSnapshot> snapshot() const override {
-    std::lock_guard l(m_);
-    return snap_;
-  }
-  void set_arm(const sim::ArmState&) override {}
-  void set_jaws(const sim::JawState&) override {}
-  sim::GraspOutcome grasp(double) override { return {}; }
-  int release() override { return -1; }
-  bool place_object(int id, const Pose& X_BO) override {
-    std::lock_guard l(m_);
-    auto s = std::make_shared<sim::WorldSnapshot>(*snap_);
-    for (auto& o : s->objects)
-      if (o.id == id) {
-        o.X_BO = X_BO;
-        placed.emplace_back(id, X_BO);
-        snap_ = s;
-        return true;
-      }
-    return false;
-  }
-  bool scatter(std::uint64_t, std::string*) override { return false; }
+  return std::make_shared<RecordingWorld>(std::move(objects), std::move(scene_file));
+}
 
-  std::vector<std::pair<int, Pose>> placed;
-
- private:
-  mutable std::mutex m_;
-  std::shared_ptr<const sim::WorldSnapshot> snap_;
-};
-
-std::string config_error(const std::string& params, std::shared_ptr<SceneWorld> world = std::make_shared<SceneWorld>()) {
+std::string config_error(const std::string& params, std::shared_ptr<RecordingWorld> world = scene_world()) {
   try {
     NodeHarness h("grasp_protocol", params);
     h.provide<sim::World>("world", world);
@@ -83,7 +52,7 @@ std::string config_error(const std::string& params, std::shared_ptr<SceneWorld> 
 }
 
 TEST(GraspProtocol, PlacesTheFirstTrialInsideItsRegionAndParksTheRest) {
-  auto world = std::make_shared<SceneWorld>();
+  auto world = scene_world();
   NodeHarness h("grasp_protocol", "{objects: [12, 3], regions: [6, 1], repeats: 2}");
   h.provide<sim::World>("world", world);
   // No camera frames: the first trial is set at start, and the run ends in it with the reason.
@@ -109,7 +78,7 @@ TEST(GraspProtocol, PlacesTheFirstTrialInsideItsRegionAndParksTheRest) {
 
 TEST(GraspProtocol, TheSameSeedGivesTheSameTrialsAndAnotherSeedOthers) {
   auto pose_of = [](const std::string& params) {
-    auto world = std::make_shared<SceneWorld>();
+    auto world = scene_world();
     NodeHarness h("grasp_protocol", params);
     h.provide<sim::World>("world", world);
     (void)h.run();
@@ -124,7 +93,7 @@ TEST(GraspProtocol, TheSameSeedGivesTheSameTrialsAndAnotherSeedOthers) {
 }
 
 TEST(GraspProtocol, FailsWhenTheCameraNeverShowsTheTrial) {
-  auto world = std::make_shared<SceneWorld>();
+  auto world = scene_world();
   NodeHarness h("grasp_protocol", "{objects: [1], regions: [1], repeats: 1, max_stale_frames: 3}");
   h.provide<sim::World>("world", world);
   GroundTruth g;  // the object where it was, not where the trial put it
@@ -145,9 +114,9 @@ TEST(GraspProtocol, RejectsWhatItCannotRun) {
   EXPECT_THAT(config_error("{objects: [21]}"), HasSubstr("parameter 'objects': class 21 is not in the world"));
   EXPECT_THAT(config_error("{park_xy_m: [1]}"), HasSubstr("parameter 'park_xy_m': needs two finite numbers"));
   EXPECT_THAT(config_error("{repeats: 0}"), HasSubstr("repeats"));
-  EXPECT_THAT(config_error("{}", std::make_shared<SceneWorld>("")),
+  EXPECT_THAT(config_error("{}", scene_world("")),
               HasSubstr("the world does not name its scene file: the grasp regions are read from it"));
-  EXPECT_THAT(config_error("{}", std::make_shared<SceneWorld>("/nonexistent/scene.yaml")),
+  EXPECT_THAT(config_error("{}", scene_world("/nonexistent/scene.yaml")),
               HasSubstr("cannot read the world's scene file /nonexistent/scene.yaml"));
 }
 

@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -11,6 +10,7 @@
 #include "pipekit/sim/world.hpp"
 #include "pipekit/testing/harness.hpp"
 #include "pipekit/types/vision.hpp"
+#include "recording_world.hpp"
 
 namespace pipekit::experiments::test {
 namespace {
@@ -19,49 +19,19 @@ using pipekit::testing::NodeHarness;
 using ::testing::HasSubstr;
 
 /// A world of objects with ids 10 + k of classes k = 1 ... n that records every place_object().
-class FakeWorld final : public sim::World {
- public:
-  explicit FakeWorld(int n) {
-    auto s = std::make_shared<sim::WorldSnapshot>();
-    for (int k = 1; k <= n; ++k) {
-      sim::ObjectState o;
-      o.id = 10 + k;
-      o.class_id = k;
-      o.label = "class_" + std::to_string(k);
-      o.height_m = 0.1 * k;
-      o.X_BO.position_m = {0.5 + 0.01 * k, 0.3, 0.0};
-      s->objects.push_back(o);
-    }
-    snap_ = s;
+std::shared_ptr<RecordingWorld> fake_world(int n) {
+  std::vector<sim::ObjectState> objects;
+  for (int k = 1; k <= n; ++k) {
+    sim::ObjectState o;
+    o.id = 10 + k;
+    o.class_id = k;
+    o.label = "class_" + std::to_string(k);
+    o.height_m = 0.1 * k;
+    o.X_BO.position_m = {0.5 + 0.01 * k, 0.3, 0.0};
+    objects.push_back(o);
   }
-  std::shared_ptr<const sim::WorldSnapshot> snapshot() const override {
-    std::lock_guard l(m_);
-    return snap_;
-  }
-  void set_arm(const sim::ArmState&) override {}
-  void set_jaws(const sim::JawState&) override {}
-  sim::GraspOutcome grasp(double) override { return {}; }
-  int release() override { return -1; }
-  bool place_object(int id, const Pose& X_BO) override {
-    std::lock_guard l(m_);
-    auto s = std::make_shared<sim::WorldSnapshot>(*snap_);
-    for (auto& o : s->objects)
-      if (o.id == id) {
-        o.X_BO = X_BO;
-        calls.push_back(id);
-        snap_ = s;
-        return true;
-      }
-    return false;
-  }
-  bool scatter(std::uint64_t, std::string*) override { return false; }
-
-  std::vector<int> calls;
-
- private:
-  mutable std::mutex m_;
-  std::shared_ptr<const sim::WorldSnapshot> snap_;
-};
+  return std::make_shared<RecordingWorld>(std::move(objects));
+}
 
 constexpr double kParkX = -2.0, kParkY = 0.0, kSpacing = 0.25;
 
@@ -93,7 +63,7 @@ struct ProtocolRun {
   std::vector<GroundTruth> out;
 };
 
-ProtocolRun run(const std::shared_ptr<FakeWorld>& world, const std::string& params,
+ProtocolRun run(const std::shared_ptr<RecordingWorld>& world, const std::string& params,
                 const std::vector<GroundTruth>& frames) {
   NodeHarness h("localisation_protocol", params);
   h.provide<sim::World>("world", world);
@@ -105,7 +75,7 @@ ProtocolRun run(const std::shared_ptr<FakeWorld>& world, const std::string& para
 }
 
 TEST(LocalisationProtocol, PlacesEachObjectAtEachPositionAndPassesOnOnlyTheFramesThatShowIt) {
-  auto world = std::make_shared<FakeWorld>(3);
+  auto world = fake_world(3);
   // Trials: class 2 at positions 1 and 3, then class 1 at positions 1 and 3 (the paper's (0.8, 0.2)
   // and (0.5, 0.7)); each with a stale frame first (the camera drew it before the change).
   std::vector<GroundTruth> frames;
@@ -128,9 +98,10 @@ TEST(LocalisationProtocol, PlacesEachObjectAtEachPositionAndPassesOnOnlyTheFrame
   const std::vector<std::uint64_t> expected_frames = {0, 1, 3, 4, 6, 7, 9, 10};
   for (std::size_t i = 0; i < r.out.size(); ++i) EXPECT_EQ(r.out[i].frame, expected_frames[i]);
   // Every trial parks the two other objects, then places its own object last.
-  ASSERT_EQ(world->calls.size(), 12U);
-  EXPECT_EQ(std::vector<int>(world->calls.begin(), world->calls.begin() + 3), (std::vector<int>{11, 13, 12}));
-  EXPECT_EQ(std::vector<int>(world->calls.end() - 3, world->calls.end()), (std::vector<int>{12, 13, 11}));
+  const std::vector<int> calls = world->placed_ids();
+  ASSERT_EQ(calls.size(), 12U);
+  EXPECT_EQ(std::vector<int>(calls.begin(), calls.begin() + 3), (std::vector<int>{11, 13, 12}));
+  EXPECT_EQ(std::vector<int>(calls.end() - 3, calls.end()), (std::vector<int>{12, 13, 11}));
   const auto snap = world->snapshot();
   EXPECT_DOUBLE_EQ(snap->objects[0].X_BO.position_m.x, 0.5);
   EXPECT_DOUBLE_EQ(snap->objects[0].X_BO.position_m.y, 0.7);
@@ -139,7 +110,7 @@ TEST(LocalisationProtocol, PlacesEachObjectAtEachPositionAndPassesOnOnlyTheFrame
 }
 
 TEST(LocalisationProtocol, DefaultsToEveryClassAtThePapersFourPositions) {
-  auto world = std::make_shared<FakeWorld>(2);
+  auto world = fake_world(2);
   std::vector<GroundTruth> frames;
   const double pos[4][2] = {{0.8, 0.2}, {0.75, 0.35}, {0.5, 0.7}, {0.6, 0.6}};
   std::uint64_t f = 0;
@@ -151,7 +122,7 @@ TEST(LocalisationProtocol, DefaultsToEveryClassAtThePapersFourPositions) {
 }
 
 TEST(LocalisationProtocol, YawsAreSeparateTrials) {
-  auto world = std::make_shared<FakeWorld>(1);
+  auto world = fake_world(1);
   std::vector<GroundTruth> frames;
   for (double yaw_deg : {0.0, 90.0}) {
     GroundTruth g = showing(1, 1, 0.8, 0.2, 0);
@@ -164,7 +135,7 @@ TEST(LocalisationProtocol, YawsAreSeparateTrials) {
 }
 
 TEST(LocalisationProtocol, FailsWhenTheCameraNeverShowsTheTrial) {
-  auto world = std::make_shared<FakeWorld>(2);
+  auto world = fake_world(2);
   std::vector<GroundTruth> frames(5, showing(2, 2, 0.6, 0.6, 0));
   const ProtocolRun r = run(world, "{max_stale_frames: 3}", frames);
   EXPECT_THAT(r.status.message(),
@@ -173,7 +144,7 @@ TEST(LocalisationProtocol, FailsWhenTheCameraNeverShowsTheTrial) {
 }
 
 TEST(LocalisationProtocol, FailsWhenTheCameraStopsBeforeTheLastTrial) {
-  auto world = std::make_shared<FakeWorld>(2);
+  auto world = fake_world(2);
   const ProtocolRun r = run(world, "{positions: [3], frames_per_trial: 2}",
                             {showing(2, 1, 0.5, 0.7, 0), showing(2, 1, 0.5, 0.7, 1), showing(2, 2, 0.5, 0.7, 2)});
   EXPECT_THAT(r.status.message(),
@@ -182,7 +153,7 @@ TEST(LocalisationProtocol, FailsWhenTheCameraStopsBeforeTheLastTrial) {
 }
 
 TEST(LocalisationProtocol, FailsWhenAParkedObjectIsInView) {
-  auto world = std::make_shared<FakeWorld>(2);
+  auto world = fake_world(2);
   const ProtocolRun r = run(world, "{}", {showing(2, 1, 0.8, 0.2, 7, 0.5)});
   EXPECT_THAT(r.status.message(), HasSubstr("frame 7: parked object 12 (class_2) is in view (visible fraction "
                                             "0.500000): set park_xy_m to a place the camera cannot see"));
@@ -191,7 +162,7 @@ TEST(LocalisationProtocol, FailsWhenAParkedObjectIsInView) {
 TEST(LocalisationProtocol, RejectsBadParametersNamingThem) {
   const auto error = [](const std::string& params) {
     try {
-      auto world = std::make_shared<FakeWorld>(3);
+      auto world = fake_world(3);
       NodeHarness h("localisation_protocol", params);
       h.provide<sim::World>("world", world);
       return std::string(h.run().message());
