@@ -650,7 +650,10 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
     // side is a circle about the axis. A least-squares fit of circles with one common centre and a
     // radius per slice, to the side's points (the top face excluded), outliers (flying pixels at the
     // limbs) removed in rounds. Used when it fits: radii plausible, residuals well below a line's.
-    {
+    // Not tried for the labels known to be boxes (box_labels).
+    const bool known_box =
+        std::find(opt.box_labels.begin(), opt.box_labels.end(), dets.items[b].label) != opt.box_labels.end();
+    if (!known_box) {
       struct SidePoint {
         double v, l;
         int slice;
@@ -879,9 +882,8 @@ ObjectSamples PclSampling::sample(const Detections& dets, const Image& depth, co
         det.corner_rms_mm = corner_rms * 1e3;
         det.circle_rms_mm = rms * 1e3;
         det.circle_radius_mm = r_med * 1e3;
-        const bool known_box = std::find(opt.box_labels.begin(), opt.box_labels.end(), dets.items[b].label) != opt.box_labels.end();
-        if (ok && !known_box && r_med > 0.005 && r_med < opt.max_radius_mm * 1e-3 && rms < 0.6 * line_rms &&
-            rms < opt.max_circle_rms_mm * 1e-3 && rms < corner_rms) {
+        if (ok && r_med > 0.005 && r_med < opt.max_radius_mm * 1e-3 && rms < 0.6 * line_rms && rms < opt.max_circle_rms_mm * 1e-3 &&
+            rms < corner_rms) {
           v_mid = v0 + cv;
           l_mid = l0 + cl;
           det.round = true;

@@ -59,7 +59,7 @@ struct SampleDetail {
   int top_points = 0;     ///< cluster points on the top face
   double range_offset_mm = 0.0;  ///< the range offset removed (measured - true, along the ray)
   bool round = false;             ///< the axis is the centre of the side's circles (else the top face's)
-  double circle_rms_mm = 0.0;     ///< the circle fit's residual
+  double circle_rms_mm = 0.0;     ///< the circle fit's residual (0: not tried, a box_labels label)
   double circle_radius_mm = 0.0;  ///< its median radius
   double corner_rms_mm = 0.0;     ///< the residual of the best fit of a box's corner (two perpendicular faces)
   double elongation = 0.0;        ///< length over width of the least-area rectangle around its points (not round objects)
