@@ -195,15 +195,15 @@ def paste_occluder(img: np.ndarray, boxes: np.ndarray, labels: np.ndarray, donor
             new_boxes.append(b)
             new_labels.append(lab)
             continue
-        hidden_rows = np.flatnonzero(region.mean(axis=1) < 0.9)   # rows with something left in view
-        hidden_cols = np.flatnonzero(region.mean(axis=0) < 0.9)
+        seen_rows = np.flatnonzero(region.mean(axis=1) < 0.9)   # rows with something left in view
+        seen_cols = np.flatnonzero(region.mean(axis=0) < 0.9)
         visible = 1.0 - region.mean()
-        if len(hidden_rows) == 0 or len(hidden_cols) == 0 or visible < min_visible:
+        if len(seen_rows) == 0 or len(seen_cols) == 0 or visible < min_visible:
             new_boxes.append(b)
             new_labels.append(-1 if lab != 0 else lab)
             continue
-        nb = np.array([bx1 + hidden_cols[0], by1 + hidden_rows[0], bx1 + hidden_cols[-1] + 1,
-                       by1 + hidden_rows[-1] + 1], np.float32) / [W, H, W, H]
+        nb = np.array([bx1 + seen_cols[0], by1 + seen_rows[0], bx1 + seen_cols[-1] + 1,
+                       by1 + seen_rows[-1] + 1], np.float32) / [W, H, W, H]
         new_boxes.append(nb.astype(np.float32))
         new_labels.append(lab)
     ys, xs = np.nonzero(covered)
