@@ -20,6 +20,14 @@ namespace {
 
 using ::testing::HasSubstr;
 
+/// The JPEG (quality 90) of a packed BGR image.
+std::shared_ptr<const std::vector<std::uint8_t>> encode(const std::vector<std::uint8_t>& px, int width, int height) {
+  auto out = std::make_shared<std::vector<std::uint8_t>>();
+  std::string error;
+  EXPECT_TRUE(encode_jpeg_bgr(px.data(), width, height, static_cast<std::size_t>(width) * 3, 90, *out, error)) << error;
+  return out;
+}
+
 std::shared_ptr<const std::vector<std::uint8_t>> jpeg_of(int width, int height, std::uint8_t b, std::uint8_t g, std::uint8_t r) {
   std::vector<std::uint8_t> px(static_cast<std::size_t>(width * height * 3));
   for (std::size_t i = 0; i < px.size(); i += 3) {
@@ -27,10 +35,7 @@ std::shared_ptr<const std::vector<std::uint8_t>> jpeg_of(int width, int height, 
     px[i + 1] = g;
     px[i + 2] = r;
   }
-  auto out = std::make_shared<std::vector<std::uint8_t>>();
-  std::string error;
-  EXPECT_TRUE(encode_jpeg_bgr(px.data(), width, height, static_cast<std::size_t>(width) * 3, 90, *out, error)) << error;
-  return out;
+  return encode(px, width, height);
 }
 
 /// A JPEG of uniform noise, which barely compresses.
@@ -39,10 +44,7 @@ std::shared_ptr<const std::vector<std::uint8_t>> noise_jpeg(int width, int heigh
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> value(0, 255);
   for (auto& p : px) p = static_cast<std::uint8_t>(value(rng));
-  auto out = std::make_shared<std::vector<std::uint8_t>>();
-  std::string error;
-  EXPECT_TRUE(encode_jpeg_bgr(px.data(), width, height, static_cast<std::size_t>(width) * 3, 90, *out, error)) << error;
-  return out;
+  return encode(px, width, height);
 }
 
 bool wait_for_clients(const MjpegServer& s, int n) {
