@@ -19,6 +19,7 @@ pipekit_add_plugin(experiments
     grasp_eval.cpp
     grasp_report.cpp
     grasp_plot.cpp
+    report_files.cpp
     grasp_protocol.cpp
   LIBRARIES
     pipekit::sim_world

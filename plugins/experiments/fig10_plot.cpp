@@ -1,17 +1,14 @@
 #include "fig10_plot.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
-#include <system_error>
 
 #include "geometry_util.hpp"
+#include "report_files.hpp"
 
 namespace pipekit::experiments {
 namespace {
@@ -28,23 +25,6 @@ cv::Scalar colour(int position) {
 void text(cv::Mat& im, const std::string& s, cv::Point at, double scale = 0.45, int thickness = 1) {
   cv::putText(im, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, kText, thickness, cv::LINE_AA);
 }
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-/// Maps table coordinates (x, y) [m] to a panel: x to the right, y up, equal scales.
-struct Frame {
-  cv::Rect panel;
-  double x0, y0, px_per_m;
-  [[nodiscard]] cv::Point2d at(double x, double y) const {
-    return {panel.x + (x - x0) * px_per_m, panel.y + panel.height - (y - y0) * px_per_m};
-  }
-};
-
-cv::Point ipt(cv::Point2d p) { return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))}; }
 
 double nice_half_span_mm(double worst_mm) {
   for (double s : {2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0})
@@ -79,7 +59,7 @@ void write_fig10_png(const std::filesystem::path& file, const ReportInput& in) {
   const cv::Rect area(70, 60, kW - 110, 500);
   const double scale = std::min(area.width / (xmax - xmin), area.height / (ymax - ymin));
   const int pw = static_cast<int>((xmax - xmin) * scale), ph = static_cast<int>((ymax - ymin) * scale);
-  Frame top{{area.x + (area.width - pw) / 2, area.y, pw, ph}, xmin, ymin, scale};
+  TopView top{{area.x + (area.width - pw) / 2, area.y, pw, ph}, xmin, ymin, scale};
   cv::rectangle(im, top.panel, kTable, cv::FILLED);
   for (double g = xmin; g <= xmax + 1e-9; g += 0.05) {
     const cv::Point a = ipt(top.at(g, ymin)), b = ipt(top.at(g, ymax));
@@ -142,7 +122,7 @@ void write_fig10_png(const std::filesystem::path& file, const ReportInput& in) {
     const double half_mm = nice_half_span_mm(worst_mm);
     const cv::Rect panel(30 + i * (zw + 20) + ((kW - 40) - n * (zw + 20)) / 2, 650, zw, zw);
     const double cx = positions[static_cast<std::size_t>(i)].first, cy = positions[static_cast<std::size_t>(i)].second;
-    Frame z{panel, cx - half_mm / 1000, cy - half_mm / 1000, zw / (2 * half_mm / 1000)};
+    TopView z{panel, cx - half_mm / 1000, cy - half_mm / 1000, zw / (2 * half_mm / 1000)};
     cv::rectangle(im, panel, cv::Scalar(250, 250, 250), cv::FILLED);
     for (int k = -4; k <= 4; ++k) {
       const double g = k * half_mm / 4 / 1000;
@@ -162,24 +142,7 @@ void write_fig10_png(const std::filesystem::path& file, const ReportInput& in) {
     text(im, "y", {panel.x + 4, panel.y + 14}, 0.4);
   }
 
-  const std::filesystem::path tmp =
-      file.parent_path() / ("." + file.stem().string() + ".tmp" + std::to_string(::getpid()) + ".png");
-  bool ok = false;
-  try {
-    ok = cv::imwrite(tmp.string(), im);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  std::error_code ec;
-  if (!ok) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + file.string());
-  }
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
-  }
+  write_png(file, im);
 }
 
 }  // namespace pipekit::experiments

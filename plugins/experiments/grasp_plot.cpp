@@ -1,18 +1,15 @@
 #include "grasp_plot.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
-#include <stdexcept>
 #include <string>
-#include <system_error>
 #include <vector>
+
+#include "report_files.hpp"
 
 namespace pipekit::experiments {
 namespace {
@@ -52,14 +49,6 @@ void text_vertical(cv::Mat& im, const std::string& s, int x, int y_top, double s
   turned(cv::Rect(clipped.x - to.x, clipped.y - to.y, clipped.width, clipped.height)).copyTo(im(clipped));
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-cv::Point ipt(cv::Point2d p) { return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))}; }
-
 cv::Scalar verdict_colour(GraspVerdict v) {
   switch (v) {
     case GraspVerdict::kSuccess:
@@ -84,36 +73,6 @@ cv::Scalar rate_colour(double rate) {
   const double keep = 0.55;  // share of the ramp colour; the rest white
   return {blue * keep + 255 * (1 - keep), green * keep + 255 * (1 - keep), red * keep + 255 * (1 - keep)};
 }
-
-void write_png(const std::filesystem::path& file, const cv::Mat& im) {
-  const std::filesystem::path tmp =
-      file.parent_path() / ("." + file.stem().string() + ".tmp" + std::to_string(::getpid()) + ".png");
-  bool ok = false;
-  try {
-    ok = cv::imwrite(tmp.string(), im);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  std::error_code ec;
-  if (!ok) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + file.string());
-  }
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
-  }
-}
-
-/// Maps table coordinates (x, y) [m] to a panel: x to the right, y up, equal scales.
-struct TopView {
-  cv::Rect panel;
-  double x0, y0, px_per_m;
-  [[nodiscard]] cv::Point2d at(double x, double y) const {
-    return {panel.x + (x - x0) * px_per_m, panel.y + panel.height - (y - y0) * px_per_m};
-  }
-};
 
 const cv::Scalar kNoTrials(232, 232, 232);
 

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "localisation_report.hpp"  // write_file_atomically
+#include "report_files.hpp"
 
 namespace pipekit::experiments {
 namespace {
@@ -26,20 +26,6 @@ constexpr std::array<double, 20> kPaperObjectPct = {96, 100, 100, 100, 96,  93, 
 constexpr std::array<double, 20> kPaperHeightMm = {115.5, 127.5, 133.2, 115.5, 218.5, 227.7, 227.5,
                                                    178.6, 220.5, 146.5, 137.5, 180.0, 162.2, 196.2,
                                                    232.1, 209.3, 182.2, 235.5, 115.6, 121.4};
-
-std::string num(double v, int decimals = 1) {
-  if (!std::isfinite(v)) return "—";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string csv_num(double v, int decimals) {
-  if (!std::isfinite(v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 /// Text for a Markdown table cell: '|' escaped, line breaks as spaces.
 std::string cell(const std::string& s) {

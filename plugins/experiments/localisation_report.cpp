@@ -1,18 +1,14 @@
 #include "localisation_report.hpp"
 
-#include <unistd.h>
-
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
-#include <stdexcept>
-#include <system_error>
 
 #include "geometry_util.hpp"
+#include "report_files.hpp"
 
 namespace pipekit::experiments {
 namespace {
@@ -50,27 +46,6 @@ struct Acc {
     return {n, sum_abs / n, max_abs, sum / n};
   }
 };
-
-std::string num(double v, int decimals = 1) {
-  if (!std::isfinite(v)) return "—";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string csv_num(double v, int decimals) {
-  if (!std::isfinite(v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 void mean_var(const std::vector<double>& v, double& mean, double& var) {
   mean = kNaN;
@@ -171,28 +146,6 @@ Summary summarise(const ReportInput& in) {
     s.objects.push_back(os);
   }
   return s;
-}
-
-void write_file_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp =
-      file.parent_path() / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp.string() + " (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
-  }
 }
 
 void write_measurements_csv(const std::filesystem::path& file, const ReportInput& in) {

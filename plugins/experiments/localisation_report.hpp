@@ -103,8 +103,4 @@ void write_measurements_csv(const std::filesystem::path& file, const ReportInput
 void write_trials_csv(const std::filesystem::path& file, const ReportInput& in);
 void write_markdown(const std::filesystem::path& file, const ReportInput& in, const Summary& s);
 
-/// Writes `text` to `file` through a temporary file in the same folder; throws std::runtime_error naming
-/// the file on failure.
-void write_file_atomically(const std::filesystem::path& file, const std::string& text);
-
 }  // namespace pipekit::experiments

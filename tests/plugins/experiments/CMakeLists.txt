@@ -22,7 +22,8 @@ add_dependencies(test_plugin_experiments pipekit_experiments)
 # grasp_eval's plain-data functions (per region, per object, the Wilson interval) are tested directly.
 target_sources(test_plugin_experiments PRIVATE
   ${PROJECT_SOURCE_DIR}/plugins/experiments/grasp_report.cpp
-  ${PROJECT_SOURCE_DIR}/plugins/experiments/localisation_report.cpp)
+  ${PROJECT_SOURCE_DIR}/plugins/experiments/localisation_report.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/experiments/report_files.cpp)
 target_include_directories(test_plugin_experiments PRIVATE ${PROJECT_SOURCE_DIR}/plugins/experiments)
 target_compile_definitions(test_plugin_experiments PRIVATE PIPEKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_plugin_experiments)

@@ -20,6 +20,7 @@
 #include "grasp_trial.hpp"
 #include "pipekit/error.hpp"
 #include "pipekit/testing/harness.hpp"
+#include "report_test_util.hpp"
 
 namespace pipekit::experiments::test {
 namespace {
@@ -33,26 +34,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Three regions, not the shipped scene's: the eval must take them from the parameter.
 constexpr const char* kRegions = "[0.40, 0.60, 0.10, 0.30, 0.60, 0.80, 0.10, 0.30, 0.40, 0.60, 0.30, 0.50]";
 
-class GraspEvalTest : public ::testing::Test {
+class GraspEvalTest : public ReportFolderTest {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/pipekit-grasp-eval-XXXXXX";
-    dir_ = ::mkdtemp(tmpl);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
   [[nodiscard]] std::string params(const std::string& extra = {}) const {
     return "{folder: " + dir_.string() + ", regions_m: " + kRegions + (extra.empty() ? "" : ", " + extra) + "}";
   }
-  fs::path dir_;
 };
 
 GraspTrial trial(std::uint64_t n, int class_id, int region, GraspVerdict v) {

@@ -14,6 +14,7 @@
 #include "pipekit/testing/harness.hpp"
 #include "pipekit/types/localisation.hpp"
 #include "pipekit/types/vision.hpp"
+#include "report_test_util.hpp"
 
 namespace pipekit::experiments::test {
 namespace {
@@ -24,27 +25,12 @@ using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-class LocalisationEvalTest : public ::testing::Test {
+class LocalisationEvalTest : public ReportFolderTest {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/pipekit-eval-XXXXXX";
-    dir_ = ::mkdtemp(tmpl);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
   static std::size_t lines(const fs::path& p) {
     const std::string s = read(p);
     return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
   }
-  fs::path dir_;
 };
 
 GroundTruthObject truth_object(int id, int class_id, double x, double y, double h) {
