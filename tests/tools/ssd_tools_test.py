@@ -191,6 +191,12 @@ class Occlusion(unittest.TestCase):
             with self.assertRaisesRegex(train.ConfigError, r"--init: .*nope.pt does not exist"):
                 train.train(train.parse_args(["--data", data, "--out", tmp, "--init", os.path.join(tmp, "nope.pt")]),
                             lambda s: None)
+            ck = os.path.join(tmp, "base.pt")
+            with self.assertRaisesRegex(train.ConfigError, r"--resume continues .* give one of them"):
+                train.train(train.parse_args(["--data", data, "--out", tmp, "--resume", "--init", ck]), lambda s: None)
+            with self.assertRaisesRegex(train.ConfigError, r"^--roi, --arch: with --init the model is the checkpoint's"):
+                train.train(train.parse_args(["--data", data, "--out", tmp, "--init", ck, "--arch", "lite",
+                                              "--roi", "0", "0", "0", "0"]), lambda s: None)
 
 
 class TrainAndExport(unittest.TestCase):

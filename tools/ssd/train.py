@@ -450,6 +450,15 @@ def train(a, log):
     if not 0.0 <= a.occlude <= 1.0:
         raise ConfigError(f"--occlude must be a probability, 0 ... 1 (got {a.occlude})")
 
+    if a.resume and a.init:
+        raise ConfigError("--resume continues <out>/checkpoint.pt and --init starts afresh from another "
+                          "checkpoint: give one of them")
+    model_opts = [o for o, v in (("--input-size", a.input_size), ("--roi", a.roi), ("--config", a.config),
+                                 ("--arch", a.arch)) if v]
+    if model_opts and (a.resume or a.init):
+        raise ConfigError(f"{', '.join(model_opts)}: with {'--resume' if a.resume else '--init'} the model is "
+                          "the checkpoint's; leave out the model options")
+
     ds = voc.VocDataset(a.data, a.split)
     ck_path = os.path.join(a.out, "checkpoint.pt")
     ck = None
