@@ -244,13 +244,16 @@ class TrainAndExport(unittest.TestCase):
 
     def test_untrained_model_exports(self):
         # A fresh model has many equal initialisers (zero biases, identical folded BatchNorms): the
-        # exporter must not turn them into Identity nodes, which OpenCV 4.6 rejects.
-        cfg = json.loads(json.dumps(train.DEFAULTS)) | SMALL | {"classes": ["a", "b"]}
-        model = train.build_model(cfg)
-        with tempfile.TemporaryDirectory() as tmp:
-            worst = export.export_onnx(model, (96, 64), os.path.join(tmp, "m.onnx"), log=lambda s: None)
-            self.assertLess(worst, 1e-4)
-            cv2.dnn.readNetFromONNX(os.path.join(tmp, "m.onnx"))
+        # exporter must not turn them into Identity nodes, which OpenCV 4.6 rejects. Both three-head
+        # backbones: the shipped one and its deeper variant.
+        for arch in ("lite", "lite3"):
+            with self.subTest(arch=arch):
+                cfg = json.loads(json.dumps(train.DEFAULTS)) | SMALL | {"classes": ["a", "b"], "arch": arch}
+                model = train.build_model(cfg)
+                with tempfile.TemporaryDirectory() as tmp:
+                    worst = export.export_onnx(model, (96, 64), os.path.join(tmp, "m.onnx"), log=lambda s: None)
+                    self.assertLess(worst, 1e-4)
+                    cv2.dnn.readNetFromONNX(os.path.join(tmp, "m.onnx"))
 
     def test_errors_name_the_problem(self):
         with tempfile.TemporaryDirectory() as tmp:

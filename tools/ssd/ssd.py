@@ -117,6 +117,10 @@ ARCHS = {
     # keep, which dominate the cost of training on a CPU), then 3x3 convolutions.
     "lite": [[("p", 32, 4)], [("c", 48, 2), ("c", 48, 1)], [("c", 80, 2), ("c", 80, 1)],
              [("c", 112, 2), ("c", 112, 1)]],
+    # "lite" one 3x3 convolution deeper in each stage and wider at strides 16 and 32: more context
+    # (the stride-8 head sees 60 input px instead of 44) for objects partly hidden in clutter.
+    "lite3": [[("p", 32, 4)], [("c", 48, 2), ("c", 48, 1), ("c", 48, 1)],
+              [("c", 96, 2), ("c", 96, 1), ("c", 96, 1)], [("c", 128, 2), ("c", 128, 1), ("c", 128, 1)]],
     "tiny": [[("c", 16, 2), ("d", 32, 1)], [("d", 48, 2), ("d", 48, 1)], [("d", 96, 2), ("d", 96, 1)],
              [("d", 160, 2), ("d", 160, 1)], [("d", 192, 2), ("d", 192, 1)], [("d", 192, 2)]],
 }
