@@ -39,7 +39,7 @@ SMALL = {
 }
 
 
-def write_dataset(root, n=6):
+def write_dataset(root, n=6, prefix=""):
     """n 160x112 images, 2 classes: red squares and green tall rectangles on grey."""
     for d in ("Annotations", "JPEGImages", "ImageSets/Main"):
         os.makedirs(os.path.join(root, d), exist_ok=True)
@@ -56,7 +56,7 @@ def write_dataset(root, n=6):
         x = int(rng.integers(90, 130)); y = int(rng.integers(12, 40))
         img[y:y + 50, x:x + 16] = (40, 200, 40)
         objs.append(("green_bar", x + 1, y + 1, x + 16, y + 50, i % 3 == 0))
-        name = f"{i:06d}"
+        name = f"{prefix}{i:06d}"
         cv2.imwrite(os.path.join(root, "JPEGImages", name + ".jpg"), img)
         with open(os.path.join(root, "Annotations", name + ".xml"), "w") as f:
             f.write(f"<annotation><filename>{name}.jpg</filename><size><width>160</width><height>112</height>"
@@ -197,6 +197,26 @@ class Occlusion(unittest.TestCase):
             with self.assertRaisesRegex(train.ConfigError, r"^--roi, --arch: with --init the model is the checkpoint's"):
                 train.train(train.parse_args(["--data", data, "--out", tmp, "--init", ck, "--arch", "lite",
                                               "--roi", "0", "0", "0", "0"]), lambda s: None)
+
+
+class AddData(unittest.TestCase):
+    def test_a_second_folder_adds_its_images_and_refuses_clashes(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            a, b = os.path.join(tmp, "a"), os.path.join(tmp, "b")
+            write_dataset(a, n=3)
+            write_dataset(b, n=2, prefix="s2_")
+            ds = voc.VocDataset(a, "train")
+            ds.extend(voc.VocDataset(b, "train"))
+            self.assertEqual(len(ds), 5)
+            self.assertEqual(ds.split, "train+train")
+            self.assertEqual(ds.image_path(4), os.path.join(b, "JPEGImages", "s2_000001.jpg"))
+            self.assertEqual(ds.read_image(4).shape, (112, 160, 3))
+            with self.assertRaisesRegex(voc.DatasetError, r"image '000000' is also in .*3 names in both"):
+                voc.VocDataset(a, "train").extend(voc.VocDataset(a, "train"))
+            with open(os.path.join(b, "labels.txt"), "w") as f:
+                f.write("green_bar\nred_box\n")
+            with self.assertRaisesRegex(voc.DatasetError, r"labels.txt lists \['green_bar', 'red_box'\]"):
+                voc.VocDataset(a, "train").extend(voc.VocDataset(b, "train"))
 
 
 class TrainAndExport(unittest.TestCase):

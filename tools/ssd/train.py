@@ -373,6 +373,8 @@ def parse_args(argv):
     ap = argparse.ArgumentParser(description="Train the SSD detector on a Pascal VOC dataset.")
     ap.add_argument("--data", required=True, help="the VOC2007 folder (Annotations/, JPEGImages/, ImageSets/Main/)")
     ap.add_argument("--split", default="train", help="split list to train on (ImageSets/Main/<split>.txt)")
+    ap.add_argument("--add-data", nargs=2, action="append", metavar=("FOLDER", "SPLIT"),
+                    help="also train on this VOC folder's split (the same labels.txt; repeatable)")
     ap.add_argument("--out", required=True, help="output folder")
     ap.add_argument("--epochs", type=float, default=12, help="passes over the split (fractions allowed)")
     ap.add_argument("--max-steps", type=int, default=0, help="stop after this many steps (0: no limit)")
@@ -460,6 +462,8 @@ def train(a, log):
                           "the checkpoint's; leave out the model options")
 
     ds = voc.VocDataset(a.data, a.split)
+    for folder, split in a.add_data or []:
+        ds.extend(voc.VocDataset(folder, split))
     ck_path = os.path.join(a.out, "checkpoint.pt")
     ck = None
     if a.resume:
@@ -486,7 +490,7 @@ def train(a, log):
     pre = preprocess_of(cfg)
     pc = prior_config(cfg)
     priors = torch.from_numpy(ssd.make_priors(pc, cfg["input_size"]))
-    log(f"train: {len(ds)} images of '{a.split}' in {a.data}; {len(ds.classes)} classes; input "
+    log(f"train: {len(ds)} images of '{ds.split}' in {', '.join([a.data] + [f for f, _ in a.add_data or []])}; {len(ds.classes)} classes; input "
         f"{cfg['input_size'][0]}x{cfg['input_size'][1]}, roi {cfg['roi']}; arch {cfg['arch']}, "
         f"{sum(p.numel() for p in model.parameters())} parameters, {len(priors)} priors")
     images = voc.load_images(ds, pre, a.cache_dir or None, log=log)
@@ -574,7 +578,8 @@ def train(a, log):
         print(f"train: export failed: {e}", file=sys.stderr)
         return 2
     with open(os.path.join(a.out, "training.json"), "w", encoding="utf-8") as f:
-        json.dump({"data": os.path.abspath(a.data), "split": a.split, "images": len(ds), "steps": step,
+        json.dump({"data": os.path.abspath(a.data), "split": a.split,
+                   "add_data": [[os.path.abspath(f), sp] for f, sp in a.add_data or []], "images": len(ds), "steps": step,
                    "batch": a.batch, "epochs": step / steps_per_epoch, "lr": a.lr, "seed": a.seed,
                    "train_seconds": round(train_s, 1), "final_loss": ema_l + ema_c,
                    "command": " ".join(sys.argv)}, f, indent=1)

@@ -114,6 +114,21 @@ class VocDataset:
         self.classes = classes if classes is not None else read_labels(os.path.join(root, "labels.txt"))
         self.class_ids = {c: i + 1 for i, c in enumerate(self.classes)}
         self.samples = [self._read_annotation(n) for n in self.names]
+        self.image_paths = [os.path.join(root, "JPEGImages", f"{n}.jpg") for n in self.names]
+
+    def extend(self, other: "VocDataset") -> None:
+        """Appends another dataset's split (its images keep their own folder). Both must list the same
+        classes in the same order, and no image name may be in both."""
+        if other.classes != self.classes:
+            raise DatasetError(f"{other.root}: labels.txt lists {other.classes}, {self.root} {self.classes}")
+        clash = set(self.names) & set(other.names)
+        if clash:
+            raise DatasetError(f"{other.root}: image '{sorted(clash)[0]}' is also in {self.root} "
+                               f"({len(clash)} names in both; give one of them another name_pattern)")
+        self.names += other.names
+        self.samples += other.samples
+        self.image_paths += other.image_paths
+        self.split = f"{self.split}+{other.split}"
 
     def _read_annotation(self, name: str) -> Sample:
         path = os.path.join(self.root, "Annotations", f"{name}.xml")
@@ -149,7 +164,7 @@ class VocDataset:
                       np.asarray(labels, np.int64), np.asarray(difficult, bool))
 
     def image_path(self, i: int) -> str:
-        return os.path.join(self.root, "JPEGImages", f"{self.names[i]}.jpg")
+        return self.image_paths[i]
 
     def read_image(self, i: int) -> np.ndarray:
         path = self.image_path(i)
@@ -171,10 +186,10 @@ def cache_key(ds: VocDataset, pre: Preprocess) -> str:
     h.update(os.path.abspath(ds.root).encode())
     h.update(ds.split.encode())
     h.update(repr((tuple(pre.input_size), pre.roi, pre.swap_rb)).encode())
-    for n in ds.names:
-        p = os.path.join(ds.root, "JPEGImages", f"{n}.jpg")
+    for i, n in enumerate(ds.names):
+        p = ds.image_path(i)
         st = os.stat(p)
-        h.update(f"{n}:{st.st_size}:{int(st.st_mtime)}".encode())
+        h.update(f"{os.path.abspath(p)}:{st.st_size}:{int(st.st_mtime)}".encode())
     return h.hexdigest()[:16]
 
 
