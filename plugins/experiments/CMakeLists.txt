@@ -23,6 +23,7 @@ pipekit_add_plugin(experiments
     grasp_protocol.cpp
   LIBRARIES
     pipekit::sim_world
+    pipekit_dataset_core
     Eigen3::Eigen
     opencv_core
     opencv_imgproc

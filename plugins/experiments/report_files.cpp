@@ -1,35 +1,15 @@
 #include "report_files.hpp"
 
-#include <unistd.h>
-
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
-#include <system_error>
 #include <vector>
+
+#include "pipekit_dataset/atomic_file.hpp"
 
 namespace pipekit::experiments {
 
 void write_file_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp =
-      file.parent_path() / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp.string() + " (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
-  }
+  if (const std::string err = dataset::write_file_atomically(file, text); !err.empty()) throw std::runtime_error(err);
 }
 
 void write_png(const std::filesystem::path& file, const cv::Mat& im) {
@@ -41,7 +21,8 @@ void write_png(const std::filesystem::path& file, const cv::Mat& im) {
     ok = false;
   }
   if (!ok) throw std::runtime_error("cannot write " + file.string() + ": the image does not encode as PNG");
-  write_file_atomically(file, std::string(png.begin(), png.end()));
+  if (const std::string err = dataset::write_file_atomically(file, png.data(), png.size()); !err.empty())
+    throw std::runtime_error(err);
 }
 
 }  // namespace pipekit::experiments

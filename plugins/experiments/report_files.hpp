@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <opencv2/core.hpp>
 #include <string>
 
@@ -51,7 +50,7 @@ struct TopView {
 };
 
 /// Writes `text` to a temporary file beside `file`, then renames it over `file`: a reader never sees
-/// half a report. Throws std::runtime_error naming the file.
+/// half a report (pipekit::dataset::write_file_atomically). Throws std::runtime_error naming the file.
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 
 /// Encodes `im` as PNG and writes it as write_file_atomically does. Throws std::runtime_error naming

@@ -16,6 +16,7 @@ target_link_libraries(test_plugin_experiments PRIVATE
   GTest::gtest_main
   pipekit::pipekit
   pipekit::sim_world
+  pipekit_dataset_core
   opencv_core
   opencv_imgcodecs)
 add_dependencies(test_plugin_experiments pipekit_experiments)
