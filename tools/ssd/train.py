@@ -481,8 +481,7 @@ def train(a, log):
     if cfg["classes"] != ds.classes:
         raise ConfigError(f"the dataset's labels.txt lists {ds.classes}, the checkpoint {cfg['classes']}")
     if a.limit:
-        ds.names = ds.names[:a.limit]
-        ds.samples = ds.samples[:a.limit]
+        ds.keep_first(a.limit)
     model = build_model(cfg)
     if a.init and not a.resume:
         model.load_state_dict(init["model"])

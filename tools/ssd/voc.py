@@ -130,6 +130,12 @@ class VocDataset:
         self.image_paths += other.image_paths
         self.split = f"{self.split}+{other.split}"
 
+    def keep_first(self, n: int) -> None:
+        """Keeps the first n images only."""
+        self.names = self.names[:n]
+        self.samples = self.samples[:n]
+        self.image_paths = self.image_paths[:n]
+
     def _read_annotation(self, name: str) -> Sample:
         path = os.path.join(self.root, "Annotations", f"{name}.xml")
         if not os.path.isfile(path):
@@ -186,8 +192,7 @@ def cache_key(ds: VocDataset, pre: Preprocess) -> str:
     h.update(os.path.abspath(ds.root).encode())
     h.update(ds.split.encode())
     h.update(repr((tuple(pre.input_size), pre.roi, pre.swap_rb)).encode())
-    for i, n in enumerate(ds.names):
-        p = ds.image_path(i)
+    for p in ds.image_paths:
         st = os.stat(p)
         h.update(f"{os.path.abspath(p)}:{st.st_size}:{int(st.st_mtime)}".encode())
     return h.hexdigest()[:16]
