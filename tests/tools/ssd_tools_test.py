@@ -211,6 +211,9 @@ class AddData(unittest.TestCase):
             self.assertEqual(ds.split, "train+train")
             self.assertEqual(ds.image_path(4), os.path.join(b, "JPEGImages", "s2_000001.jpg"))
             self.assertEqual(ds.read_image(4).shape, (112, 160, 3))
+            ds.keep_first(4)  # --limit
+            self.assertEqual((len(ds.names), len(ds.samples), len(ds.image_paths)), (4, 4, 4))
+            self.assertEqual(ds.image_path(3), os.path.join(b, "JPEGImages", "s2_000000.jpg"))
             with self.assertRaisesRegex(voc.DatasetError, r"image '000000' is also in .*3 names in both"):
                 voc.VocDataset(a, "train").extend(voc.VocDataset(a, "train"))
             with open(os.path.join(b, "labels.txt"), "w") as f:
