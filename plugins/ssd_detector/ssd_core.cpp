@@ -47,7 +47,7 @@ std::string check_priors(const PriorConfig& c) {
 
 int priors_per_cell(const PriorConfig& c, std::size_t k) {
   const int per_size = 1 + (c.max_sizes.empty() ? 0 : 1) +
-                       2 * (c.aspect_ratios.empty() ? 0 : static_cast<int>(c.aspect_ratios[k].size()));
+                       (c.flip ? 2 : 1) * (c.aspect_ratios.empty() ? 0 : static_cast<int>(c.aspect_ratios[k].size()));
   return static_cast<int>(c.min_sizes[k].size()) * per_size;
 }
 
@@ -90,7 +90,7 @@ std::vector<Prior> make_priors(const PriorConfig& c, int width, int height) {
             for (double ar : c.aspect_ratios[k]) {
               const double r = std::sqrt(ar);
               add(cx, cy, s * r / W, s / r / H);
-              add(cx, cy, s / r / W, s * r / H);
+              if (c.flip) add(cx, cy, s / r / W, s * r / H);
             }
           }
         }

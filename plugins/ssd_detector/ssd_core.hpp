@@ -19,8 +19,9 @@ struct PriorConfig {
   std::vector<std::array<int, 2>> feature_maps;    ///< [w, h] cells
   std::vector<std::vector<double>> min_sizes;      ///< px of the network input
   std::vector<std::vector<double>> max_sizes;      ///< empty, or one list per head (same lengths as min_sizes)
-  std::vector<std::vector<double>> aspect_ratios;  ///< per head; each ar adds two priors
+  std::vector<std::vector<double>> aspect_ratios;  ///< per head, width / height; each ar adds a prior
   bool clip = false;                               ///< clip the priors to [0, 1]
+  bool flip = true;                                ///< each ar also adds its transpose (1 / ar), as Caffe's PriorBox
 };
 
 /// A prior (or a decoded box) as centre and size, normalised to the network input's width and height.

@@ -152,9 +152,12 @@ PriorConfig parse_priors(const Value& v) {
     } else if (key == "clip") {
       if (!e.is_bool()) throw ConfigError(e.where(), "parameter 'priors': clip must be true or false");
       c.clip = e.as_bool();
+    } else if (key == "flip") {
+      if (!e.is_bool()) throw ConfigError(e.where(), "parameter 'priors': flip must be true or false");
+      c.flip = e.as_bool();
     } else {
       throw ConfigError(e.where(), "parameter 'priors': unknown key '" + key +
-                                       "' (known: steps, feature_maps, min_sizes, max_sizes, aspect_ratios, clip)");
+                                       "' (known: steps, feature_maps, min_sizes, max_sizes, aspect_ratios, clip, flip)");
     }
   }
   if (const std::string why = check_priors(c); !why.empty())

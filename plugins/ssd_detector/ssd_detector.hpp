@@ -48,7 +48,7 @@ namespace pipekit::ssd {
 ///   roi              [x,y,w,h] []       crop of the image the network sees [px]; empty: all of it
 ///   output_layout    string    auto     auto | detection_output | raw_heads
 ///   priors           map       —        raw heads: steps, feature_maps, min_sizes, max_sizes,
-///                                       aspect_ratios, clip (docs/detector.md)
+///                                       aspect_ratios, clip, flip (docs/detector.md)
 ///   variances        [2]       [0.1, 0.2]
 ///   score_threshold  float     0.5
 ///   nms_threshold    float     0.45     IoU above this suppresses (raw heads)
@@ -101,7 +101,7 @@ class SsdDetector final : public Node {
       v.field("output_layout", output_layout, "how to read the outputs; auto: from their shapes")
           .choices({"auto", "detection_output", "raw_heads"});
       v.field("priors", priors, "prior boxes of a raw-heads model: steps, feature_maps, min_sizes, max_sizes, "
-                                "aspect_ratios, clip");
+                                "aspect_ratios, clip, flip");
       v.field("variances", variances, "box-offset variances [v0 (centre), v1 (size)] of a raw-heads model");
       v.field("score_threshold", score_threshold, "lowest score kept").range(0, 1);
       v.field("nms_threshold", nms_threshold, "IoU above which a lower-scored box of a class is suppressed")

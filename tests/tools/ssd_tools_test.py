@@ -35,7 +35,7 @@ SMALL = {
     "arch": "lite",
     "priors": {"steps": [8, 16, 32], "feature_maps": [[12, 8], [6, 4], [3, 2]],
                "min_sizes": [[12], [24], [40]], "max_sizes": [[24], [40], [64]],
-               "aspect_ratios": [[2], [2, 3], [2, 3]], "clip": False},
+               "aspect_ratios": [[0.5], [0.5, 1 / 3], [0.5, 1 / 3]], "clip": False, "flip": False},
 }
 
 
@@ -84,6 +84,30 @@ class Priors(unittest.TestCase):
         np.testing.assert_allclose(p[3], [4 / W, 4 / H, 4 / W, 16 / H], atol=1e-7)
         # Next cell along x.
         np.testing.assert_allclose(p[4], [12 / W, 4 / H, 8 / W, 8 / H], atol=1e-7)
+
+    def test_without_flip_each_aspect_ratio_gives_one_prior_of_that_width_over_height(self):
+        cfg = ssd.PriorConfig(steps=[8], feature_maps=[[2, 1]], min_sizes=[[8]], max_sizes=[[32]],
+                              aspect_ratios=[[0.25, 4]], flip=False)
+        self.assertEqual(cfg.priors_per_cell(0), 4)
+        p = ssd.make_priors(cfg, (16, 8))
+        self.assertEqual(p.shape, (2 * 4, 4))
+        W, H = 16, 8
+        np.testing.assert_allclose(p[2], [4 / W, 4 / H, 4 / W, 16 / H], atol=1e-7)   # tall: w/h = 1/4
+        np.testing.assert_allclose(p[3], [4 / W, 4 / H, 16 / W, 4 / H], atol=1e-7)   # wide: w/h = 4
+        np.testing.assert_allclose(p[4], [12 / W, 4 / H, 8 / W, 8 / H], atol=1e-7)
+        self.assertEqual(cfg.to_dict()["flip"], False)
+        with self.assertRaisesRegex(ValueError, r"head 0: aspect ratios must be > 0"):
+            ssd.PriorConfig(steps=[8], feature_maps=[[2, 1]], min_sizes=[[8]], max_sizes=None,
+                            aspect_ratios=[[0]]).validate((16, 8))
+
+    def test_coverage_counts_the_boxes_whose_best_prior_is_below_the_match_threshold(self):
+        priors = torch.tensor([[0.5, 0.5, 0.5, 0.5]])              # corners 0.25 ... 0.75
+        boxes = torch.tensor([[0.25, 0.25, 0.75, 0.75],            # IoU 1
+                              [0.25, 0.25, 0.50, 0.75],            # 0.5: matched
+                              [0.25, 0.25, 0.45, 0.75]])           # 0.4: its best prior only
+        cov = ssd.prior_coverage(boxes, priors)
+        self.assertEqual(cov, {"boxes": 3, "best_iou_median": 0.5, "below_match": 1, "below_match_plus_0.05": 2})
+        self.assertEqual(ssd.prior_coverage(torch.zeros(0, 4), priors), {"boxes": 0})
 
     def test_feature_maps_must_match_the_input(self):
         cfg = ssd.PriorConfig(**SMALL["priors"])
@@ -245,6 +269,11 @@ class TrainAndExport(unittest.TestCase):
             self.assertEqual(det["roi"], [8, 8, 144, 96])
             self.assertEqual(det["priors"]["feature_maps"], [[12, 8], [6, 4], [3, 2]])
             self.assertEqual(det["variances"], [0.1, 0.2])
+            self.assertIs(det["priors"]["flip"], False)   # tall priors only, as the shipped model
+            with open(os.path.join(out, "training.json")) as f:
+                cov = json.load(f)["prior_coverage"]
+            self.assertEqual(cov["boxes"], 10)             # 6 images x 2 boxes, 2 of them difficult
+            self.assertGreaterEqual(cov["below_match_plus_0.05"], cov["below_match"])
             self.assertTrue(det["swap_rb"])
             # OpenCV runs the exported model on a real pre-processed image like torch does.
             net = cv2.dnn.readNetFromONNX(os.path.join(out, "model.onnx"))

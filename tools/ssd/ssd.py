@@ -2,7 +2,8 @@
 
 Priors follow the model contract (docs/training.md): for each head k, each cell row y, each cell
 column x, each min size s: the s x s square, then (with max sizes) the sqrt(s * max) square, then for
-each aspect ratio ar the priors (s*sqrt(ar) x s/sqrt(ar)) and (s/sqrt(ar) x s*sqrt(ar)). Centres
+each aspect ratio ar (width / height) the prior (s*sqrt(ar) x s/sqrt(ar)) and, with flip (the default, as
+Caffe's PriorBox), its transpose (s/sqrt(ar) x s*sqrt(ar)). Centres
 ((x + 0.5) * step / W, (y + 0.5) * step / H); sizes normalised by W and H.
 """
 from __future__ import annotations
@@ -22,12 +23,13 @@ class PriorConfig:
     feature_maps: list            # [[w, h], ...]
     min_sizes: list               # [[s, ...], ...]
     max_sizes: list | None        # [[m, ...], ...] or None
-    aspect_ratios: list           # [[ar, ...], ...]
+    aspect_ratios: list           # [[ar, ...], ...], width / height
     clip: bool = False
+    flip: bool = True             # each aspect ratio also gives its transpose (1 / ar)
 
     def priors_per_cell(self, k: int) -> int:
         n = len(self.min_sizes[k])
-        return n * (1 + (1 if self.max_sizes else 0) + 2 * len(self.aspect_ratios[k]))
+        return n * (1 + (1 if self.max_sizes else 0) + (2 if self.flip else 1) * len(self.aspect_ratios[k]))
 
     def validate(self, input_size):
         W, H = input_size
@@ -42,6 +44,8 @@ class PriorConfig:
                 if len(self.max_sizes[k]) != len(self.min_sizes[k]):
                     raise ValueError(f"priors: head {k}: max_sizes and min_sizes differ in length")
         for k in range(K):
+            if any(not ar > 0 for ar in self.aspect_ratios[k]):
+                raise ValueError(f"priors: head {k}: aspect ratios must be > 0")
             fw, fh = self.feature_maps[k]
             if fw != math.ceil(W / self.steps[k]) or fh != math.ceil(H / self.steps[k]):
                 raise ValueError(f"priors: head {k}: feature map {fw}x{fh} does not match input {W}x{H} "
@@ -54,6 +58,7 @@ class PriorConfig:
             d["max_sizes"] = [list(m) for m in self.max_sizes]
         d["aspect_ratios"] = [list(a) for a in self.aspect_ratios]
         d["clip"] = bool(self.clip)
+        d["flip"] = bool(self.flip)
         return d
 
 
@@ -75,7 +80,8 @@ def make_priors(cfg: PriorConfig, input_size) -> np.ndarray:
                     for ar in cfg.aspect_ratios[k]:
                         r = math.sqrt(ar)
                         out.append((cx, cy, s * r / W, s / r / H))
-                        out.append((cx, cy, s / r / W, s * r / H))
+                        if cfg.flip:
+                            out.append((cx, cy, s / r / W, s * r / H))
     p = np.asarray(out, np.float32)
     if cfg.clip:
         p = np.clip(p, 0.0, 1.0)
@@ -234,6 +240,19 @@ def match(gt_boxes, gt_labels, priors, variances, iou_threshold=0.5):
     labels[best_gt_iou < iou_threshold] = 0   # a prior matched to a difficult box keeps -1: ignored
     loc_t = encode(gt_boxes[best_gt], priors, variances)
     return loc_t, labels
+
+
+def prior_coverage(gt_boxes: torch.Tensor, priors: torch.Tensor, iou_threshold=0.5) -> dict:
+    """How well the priors fit the boxes: each box's best prior IoU (normalised corners [G,4]).
+    A box whose best prior is below the match threshold has a single positive prior (its best, forced
+    by the matching); one just above it has few, and which ones flips with every pixel it moves. Both
+    are taught inconsistently and end with low scores, so this is worth seeing before training."""
+    if gt_boxes.numel() == 0:
+        return {"boxes": 0}
+    best = box_iou(gt_boxes, center_to_corners(priors)).max(1).values
+    return {"boxes": int(best.numel()), "best_iou_median": round(float(best.median()), 3),
+            "below_match": int((best < iou_threshold).sum()),
+            "below_match_plus_0.05": int((best < iou_threshold + 0.05).sum())}
 
 
 class MultiBoxLoss(nn.Module):

@@ -60,7 +60,7 @@ DEFAULTS = {
 def prior_config(cfg) -> ssd.PriorConfig:
     p = cfg["priors"]
     return ssd.PriorConfig(p["steps"], p["feature_maps"], p["min_sizes"], p.get("max_sizes"),
-                           p["aspect_ratios"], p.get("clip", False))
+                           p["aspect_ratios"], p.get("clip", False), p.get("flip", True))
 
 
 def build_model(cfg) -> ssd.SSD:
@@ -253,6 +253,12 @@ class TrainData:
     def __len__(self):
         return len(self.images)
 
+    def prior_coverage(self) -> dict:
+        """ssd.prior_coverage of the split's boxes that are not difficult, as they lie (no translation)."""
+        boxes = [b[lab > 0] for b, lab in zip(self.boxes, self.labels)]
+        g = torch.from_numpy(np.concatenate(boxes)) if boxes else torch.zeros(0, 4)
+        return ssd.prior_coverage(g, self.priors)
+
     def batch(self, idx, augment=True):
         W, H = self.pre.input_size
         imgs = self.images[idx]
@@ -357,6 +363,7 @@ def write_model_folder(model, cfg, out: str, tolerance=1e-4, check_images=None, 
     lines += [
         f"  aspect_ratios: {_yaml_list(p['aspect_ratios'])}",
         f"  clip: {'true' if p.get('clip') else 'false'}",
+        f"  flip: {'true' if p.get('flip', True) else 'false'}",
         f"variances: {_yaml_list(cfg['variances'])}",
         f"score_threshold: {cfg['score_threshold']}",
         f"nms_threshold: {cfg['nms_threshold']}",
@@ -494,6 +501,12 @@ def train(a, log):
         f"{sum(p.numel() for p in model.parameters())} parameters, {len(priors)} priors")
     images = voc.load_images(ds, pre, a.cache_dir or None, log=log)
     data = TrainData(ds, images, pre, priors, cfg["variances"], a.max_shift, a.jitter, a.seed, a.occlude)
+    coverage = data.prior_coverage()
+    if coverage["boxes"]:
+        log(f"train: priors: best IoU with each of the {coverage['boxes']} boxes (not difficult): median "
+            f"{coverage['best_iou_median']}; {coverage['below_match']} below the 0.5 match threshold, "
+            f"{coverage['below_match_plus_0.05']} below 0.55 (such boxes end with low scores: "
+            f"fit min_sizes and aspect_ratios to them, docs/training.md)")
 
     model = model.to(memory_format=torch.channels_last)
     opt = torch.optim.AdamW(model.parameters(), lr=a.lr, weight_decay=a.weight_decay)
@@ -580,7 +593,7 @@ def train(a, log):
         json.dump({"data": os.path.abspath(a.data), "split": a.split,
                    "add_data": [[os.path.abspath(f), sp] for f, sp in a.add_data or []], "images": len(ds), "steps": step,
                    "batch": a.batch, "epochs": step / steps_per_epoch, "lr": a.lr, "seed": a.seed,
-                   "train_seconds": round(train_s, 1), "final_loss": ema_l + ema_c,
+                   "train_seconds": round(train_s, 1), "final_loss": ema_l + ema_c, "prior_coverage": coverage,
                    "command": " ".join(sys.argv)}, f, indent=1)
     return 0
 

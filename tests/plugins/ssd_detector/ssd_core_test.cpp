@@ -44,6 +44,22 @@ TEST(Priors, OneHeadInTheContractsOrderByHand) {
   expect_prior(p[7], 0.75, 0.5, 2.0 / 16, 8.0 / 8);
 }
 
+TEST(Priors, WithoutFlipEachAspectRatioGivesOnePriorOfThatWidthOverHeight) {
+  PriorConfig c = one_head();
+  c.aspect_ratios = {{0.25, 4}};  // tall (w/h 1/4), then wide
+  c.flip = false;
+  EXPECT_EQ(priors_per_cell(c, 0), 4);  // square, max square, one per ratio
+  const auto p = make_priors(c, 16, 8);
+  ASSERT_EQ(p.size(), 8U);
+  expect_prior(p[0], 0.25, 0.5, 4.0 / 16, 4.0 / 8);
+  expect_prior(p[1], 0.25, 0.5, 8.0 / 16, 8.0 / 8);
+  expect_prior(p[2], 0.25, 0.5, 2.0 / 16, 8.0 / 8);  // s * sqrt(1/4) x s / sqrt(1/4)
+  expect_prior(p[3], 0.25, 0.5, 8.0 / 16, 2.0 / 8);  // s * sqrt(4) x s / sqrt(4)
+  expect_prior(p[4], 0.75, 0.5, 4.0 / 16, 4.0 / 8);  // the next cell
+  c.flip = true;
+  EXPECT_EQ(priors_per_cell(c, 0), 6);
+}
+
 TEST(Priors, HeadsThenRowsThenColumnsThenSizes) {
   PriorConfig c;
   c.steps = {10, 20};

@@ -277,6 +277,13 @@ TEST(SsdDetectorErrors, PriorsThatDoNotMatchTheModel) {
   EXPECT_THAT(error_of(config_of("onnx_raw") + ", priors: {steps: [16], feature_maps: [[3, 2]], min_sizes: [[16]], "
                                                  "sizes: [1]}}"),
               HasSubstr("parameter 'priors': unknown key 'sizes'"));
+  EXPECT_THAT(error_of(config_of("onnx_raw") + ", priors: {steps: [16], feature_maps: [[3, 2]], min_sizes: [[16]], "
+                                                 "flip: 1}}"),
+              HasSubstr("parameter 'priors': flip must be true or false"));
+  // Without flip an aspect ratio gives one prior: 2 per cell, 12 in all, still not the model's 32.
+  EXPECT_THAT(error_of(config_of("onnx_raw") + ", priors: {steps: [16], feature_maps: [[3, 2]], min_sizes: [[16]], "
+                                                 "aspect_ratios: [[0.5]], flip: false}}"),
+              HasSubstr("parameter 'priors': give 12 priors for a 48 x 32 input, but the model's loc has 32"));
   EXPECT_THAT(error_of(config_of("onnx_raw") + ", priors: {steps: [16, 32], feature_maps: [[3, 2]], min_sizes: [[16]]}}"),
               HasSubstr("parameter 'priors': feature_maps has 1 entries, steps has 2 (one per head)"));
   EXPECT_THAT(error_of("{model: " + data("onnx_raw/model.onnx") + ", input_size: [48, 32]}"),
