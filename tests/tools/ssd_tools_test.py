@@ -108,6 +108,16 @@ class Priors(unittest.TestCase):
         cov = ssd.prior_coverage(boxes, priors)
         self.assertEqual(cov, {"boxes": 3, "best_iou_median": 0.5, "below_match": 1, "below_match_plus_0.05": 2})
         self.assertEqual(ssd.prior_coverage(torch.zeros(0, 4), priors), {"boxes": 0})
+        # Many boxes (computed in chunks, not all against all at once) give what one pass gives.
+        g = torch.rand(1000, 2) * 0.6
+        many = torch.cat([g, g + 0.05 + torch.rand(1000, 2) * 0.3], 1)
+        grid = torch.tensor([[x, y, w, w * 2] for x in (0.2, 0.5, 0.8) for y in (0.3, 0.7) for w in (0.1, 0.2)])
+        best = ssd.box_iou(many, ssd.center_to_corners(grid)).max(1).values
+        cov = ssd.prior_coverage(many, grid)
+        self.assertEqual(cov["boxes"], 1000)
+        self.assertEqual(cov["below_match"], int((best < 0.5).sum()))
+        self.assertEqual(cov["below_match_plus_0.05"], int((best < 0.55).sum()))
+        self.assertAlmostEqual(cov["best_iou_median"], float(best.median()), places=3)
 
     def test_feature_maps_must_match_the_input(self):
         cfg = ssd.PriorConfig(**SMALL["priors"])

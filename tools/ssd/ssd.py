@@ -249,7 +249,9 @@ def prior_coverage(gt_boxes: torch.Tensor, priors: torch.Tensor, iou_threshold=0
     are taught inconsistently and end with low scores, so this is worth seeing before training."""
     if gt_boxes.numel() == 0:
         return {"boxes": 0}
-    best = box_iou(gt_boxes, center_to_corners(priors)).max(1).values
+    corners = center_to_corners(priors)
+    # In chunks: box_iou holds [boxes, priors, 2] intermediates (a whole dataset at once: many GB).
+    best = torch.cat([box_iou(g, corners).max(1).values for g in torch.split(gt_boxes, 256)])
     return {"boxes": int(best.numel()), "best_iou_median": round(float(best.median()), 3),
             "below_match": int((best < iou_threshold).sum()),
             "below_match_plus_0.05": int((best < iou_threshold + 0.05).sum())}
