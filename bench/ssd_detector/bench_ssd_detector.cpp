@@ -176,6 +176,7 @@ void sample_case(benchmark::State& state, const std::string& yaml) {
     if (pr["max_sizes"]) pc.max_sizes = pr["max_sizes"].as<std::vector<std::vector<double>>>();
     if (pr["aspect_ratios"]) pc.aspect_ratios = pr["aspect_ratios"].as<std::vector<std::vector<double>>>();
     if (pr["clip"]) pc.clip = pr["clip"].as<bool>();
+    if (pr["flip"]) pc.flip = pr["flip"].as<bool>();
     priors = ssd::make_priors(pc, size[0], size[1]);
   }
   const cv::Mat full = frame_bgr();
@@ -192,6 +193,13 @@ void sample_case(benchmark::State& state, const std::string& yaml) {
   net.setInput(cv::dnn::blobFromImage(frame, scale, cv::Size(size[0], size[1]), cv::Scalar(mean[0], mean[1], mean[2]),
                                       swap_rb, false));
   net.forward(outs, names);
+  if (outs.size() == 2 && static_cast<std::size_t>(outs[names[0] == "loc" ? 0 : 1].size[1]) != priors.size()) {
+    // The sample reads priors as the node does; a layout it got wrong would decode garbage.
+    state.SkipWithError(("the model has " + std::to_string(outs[names[0] == "loc" ? 0 : 1].size[1]) +
+                         " priors, detector.yaml's priors give " + std::to_string(priors.size()))
+                            .c_str());
+    return;
+  }
   for (auto _ : state) {
     const cv::Mat blob = cv::dnn::blobFromImage(frame, scale, cv::Size(size[0], size[1]),
                                                 cv::Scalar(mean[0], mean[1], mean[2]), swap_rb, false);
