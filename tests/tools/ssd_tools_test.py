@@ -119,6 +119,13 @@ class Priors(unittest.TestCase):
         self.assertEqual(cov["below_match_plus_0.05"], int((best < 0.55).sum()))
         self.assertAlmostEqual(cov["best_iou_median"], float(best.median()), places=3)
 
+    def test_the_tall_prior_layout_fits_the_shipped_input(self):
+        with open(os.path.join(os.path.dirname(train.__file__), "priors_tall.json")) as f:
+            cfg = ssd.PriorConfig(**json.load(f)["priors"])
+        cfg.validate(train.DEFAULTS["input_size"])
+        self.assertEqual([cfg.priors_per_cell(k) for k in range(3)], [8, 8, 4])
+        self.assertEqual(len(ssd.make_priors(cfg, train.DEFAULTS["input_size"])), 15744)
+
     def test_feature_maps_must_match_the_input(self):
         cfg = ssd.PriorConfig(**SMALL["priors"])
         cfg.validate((96, 64))
@@ -127,6 +134,24 @@ class Priors(unittest.TestCase):
 
 
 class Loss(unittest.TestCase):
+    def test_a_relative_threshold_keeps_only_the_priors_near_the_best_fit(self):
+        priors = torch.tensor([[0.5, 0.5, 0.5, 0.5],      # the box itself: IoU 1
+                               [0.5, 0.5, 0.4, 0.6],      # 0.69
+                               [0.45, 0.5, 0.5, 0.5],     # 0.82
+                               [0.9, 0.9, 0.1, 0.1]])     # 0
+        gt = torch.tensor([[0.25, 0.25, 0.75, 0.75]])
+        _, plain = ssd.match(gt, torch.tensor([2]), priors, [0.1, 0.2])
+        self.assertEqual(plain.tolist(), [2, 2, 2, 0])
+        _, rel = ssd.match(gt, torch.tensor([2]), priors, [0.1, 0.2], relative=0.8)
+        self.assertEqual(rel.tolist(), [2, 0, 2, 0])          # 0.69 < 0.8 x 1.0: background now
+        # Without the exact prior the best is 0.82: the threshold 0.66 keeps the 0.69 prior too.
+        _, loose = ssd.match(gt, torch.tensor([2]), priors[1:], [0.1, 0.2], relative=0.8)
+        self.assertEqual(loose.tolist(), [2, 2, 0])
+        # Never below SSD's 0.5: best 0.6 gives 0.5, not 0.8 x 0.6 = 0.48, so a 0.49 prior stays out.
+        inside = torch.tensor([[0.5, 0.5, 0.5, 0.3], [0.5, 0.5, 0.5, 0.245]])   # IoU 0.6 and 0.49
+        _, low = ssd.match(gt, torch.tensor([2]), inside, [0.1, 0.2], relative=0.8)
+        self.assertEqual(low.tolist(), [2, 0])
+
     def test_matching_and_hard_negative_mining(self):
         cfg = ssd.PriorConfig(**SMALL["priors"])
         priors = torch.from_numpy(ssd.make_priors(cfg, (96, 64)))

@@ -222,22 +222,28 @@ def decode(loc, priors, variances):
     return torch.cat([cxcy - wh / 2, cxcy + wh / 2], 1)
 
 
-def match(gt_boxes, gt_labels, priors, variances, iou_threshold=0.5):
+def match(gt_boxes, gt_labels, priors, variances, iou_threshold=0.5, relative=0.0):
     """SSD matching: each prior takes the ground-truth box it overlaps most when IoU >= threshold;
     each ground-truth box also takes its best prior. gt_boxes normalised corners [G,4], labels [G]
     (1..C; a label of -1 marks a difficult box: priors matched to it are ignored in the loss).
+    With `relative` > 0 a box's threshold is max(iou_threshold, relative x its best prior's IoU): a
+    box that some prior fits closely is not also taught to the loosely fitting priors of another
+    head, whose cells may not see all of it (an adaptive threshold, as ATSS's, in its simplest form).
     Returns loc targets [P,4] and conf targets [P] (0 background, -1 ignore)."""
     P = priors.shape[0]
     if gt_boxes.numel() == 0:
         return torch.zeros(P, 4), torch.zeros(P, dtype=torch.long)
     iou = box_iou(gt_boxes, center_to_corners(priors))        # [G, P]
     best_gt_iou, best_gt = iou.max(0)                          # per prior
-    best_prior = iou.argmax(1)                                 # per gt
+    best_prior_iou, best_prior = iou.max(1)                    # per gt
+    threshold = torch.full((P,), iou_threshold)
+    if relative > 0:
+        threshold = torch.clamp(relative * best_prior_iou, min=iou_threshold)[best_gt]
     best_gt_iou.index_fill_(0, best_prior, 2.0)
     for g in range(best_prior.shape[0]):
         best_gt[best_prior[g]] = g
     labels = gt_labels[best_gt].clone()
-    labels[best_gt_iou < iou_threshold] = 0   # a prior matched to a difficult box keeps -1: ignored
+    labels[best_gt_iou < threshold] = 0       # a prior matched to a difficult box keeps -1: ignored
     loc_t = encode(gt_boxes[best_gt], priors, variances)
     return loc_t, labels
 

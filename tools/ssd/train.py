@@ -220,12 +220,14 @@ class TrainData:
     (paste_occluder, with probability `occlude`), random translation and photometric jitter."""
 
     def __init__(self, ds: voc.VocDataset, images: np.ndarray, pre: voc.Preprocess, priors: torch.Tensor,
-                 variances, max_shift_px: int, jitter: float, seed: int, occlude: float = 0.0):
+                 variances, max_shift_px: int, jitter: float, seed: int, occlude: float = 0.0,
+                 match_relative: float = 0.0):
         self.images = images
         self.occlude = occlude
         self.pre = pre
         self.priors = priors
         self.variances = variances
+        self.match_relative = match_relative
         self.max_shift = max_shift_px
         self.jitter = jitter
         self.rng = np.random.default_rng(seed)
@@ -246,7 +248,8 @@ class TrainData:
             self.loc_t = torch.empty(len(self.boxes), P, 4)
             self.conf_t = torch.empty(len(self.boxes), P, dtype=torch.int8)
             for i, (b, lab) in enumerate(zip(self.boxes, self.labels)):
-                lt, ct = ssd.match(torch.from_numpy(b), torch.from_numpy(lab), priors, variances)
+                lt, ct = ssd.match(torch.from_numpy(b), torch.from_numpy(lab), priors, variances,
+                                   relative=match_relative)
                 self.loc_t[i] = lt
                 self.conf_t[i] = ct.to(torch.int8)
 
@@ -289,7 +292,8 @@ class TrainData:
                 ok = area1 > 0
                 b, lab = b[ok], lab[ok]
             out[j] = img
-            lt, ct = ssd.match(torch.from_numpy(b), torch.from_numpy(lab), self.priors, self.variances)
+            lt, ct = ssd.match(torch.from_numpy(b), torch.from_numpy(lab), self.priors, self.variances,
+                               relative=self.match_relative)
             loc_t.append(lt)
             conf_t.append(ct)
         return self._finish(out, torch.stack(loc_t), torch.stack(conf_t), augment)
@@ -403,6 +407,8 @@ def parse_args(argv):
                     help="random translation, network px (0: none, and the matching is done once)")
     ap.add_argument("--time-budget-min", type=float, default=0,
                     help="also stop after this many minutes, the schedule following elapsed time (0: no limit)")
+    ap.add_argument("--match-relative", type=float, default=0.0,
+                    help="a box's match threshold is max(0.5, this x its best prior's IoU) (0: SSD's 0.5)")
     ap.add_argument("--occlude", type=float, default=0.0,
                     help="probability per image of pasting an object of another image in front of one of its "
                          "objects (0: never)")
@@ -500,7 +506,8 @@ def train(a, log):
         f"{cfg['input_size'][0]}x{cfg['input_size'][1]}, roi {cfg['roi']}; arch {cfg['arch']}, "
         f"{sum(p.numel() for p in model.parameters())} parameters, {len(priors)} priors")
     images = voc.load_images(ds, pre, a.cache_dir or None, log=log)
-    data = TrainData(ds, images, pre, priors, cfg["variances"], a.max_shift, a.jitter, a.seed, a.occlude)
+    data = TrainData(ds, images, pre, priors, cfg["variances"], a.max_shift, a.jitter, a.seed, a.occlude,
+                     a.match_relative)
     coverage = data.prior_coverage()
     if coverage["boxes"]:
         log(f"train: priors: best IoU with each of the {coverage['boxes']} boxes (not difficult): median "
@@ -594,6 +601,7 @@ def train(a, log):
                    "add_data": [[os.path.abspath(f), sp] for f, sp in a.add_data or []], "images": len(ds), "steps": step,
                    "batch": a.batch, "epochs": step / steps_per_epoch, "lr": a.lr, "seed": a.seed,
                    "train_seconds": round(train_s, 1), "final_loss": ema_l + ema_c, "prior_coverage": coverage,
+                   "match_relative": a.match_relative,
                    "command": " ".join(sys.argv)}, f, indent=1)
     return 0
 
