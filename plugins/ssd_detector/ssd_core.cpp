@@ -181,6 +181,17 @@ std::vector<Candidate> nms_per_class(std::vector<Candidate>& cands, float nms_th
   return kept;
 }
 
+void suppress_across_classes(std::vector<Candidate>& dets, float threshold) {
+  if (threshold >= 1.0F) return;
+  std::size_t n = 0;  // dets[0, n) are kept
+  for (std::size_t i = 0; i < dets.size(); ++i) {
+    bool suppressed = false;
+    for (std::size_t j = 0; j < n && !suppressed; ++j) suppressed = iou(dets[i], dets[j]) > threshold;
+    if (!suppressed) dets[n++] = dets[i];
+  }
+  dets.resize(n);
+}
+
 BoxImg to_image(const Candidate& c, const RoiPx& roi) {
   const auto fx = static_cast<float>(roi.w);
   const auto fy = static_cast<float>(roi.h);

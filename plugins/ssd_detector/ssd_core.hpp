@@ -77,6 +77,13 @@ void decode_raw_heads(const float* loc, const float* conf, int num_priors, int n
 [[nodiscard]] std::vector<Candidate> nms_per_class(std::vector<Candidate>& candidates, float nms_threshold,
                                                    int top_k, int per_class_limit = 0);
 
+/// Greedy suppression across classes, after the per-class NMS: in descending score, a detection whose
+/// IoU with an already kept one of any class is > `threshold` is dropped (threshold >= 1: none is).
+/// It removes a second class's label on one object; it also drops one of two different objects
+/// overlapping that much in the image. `detections` must be sorted by descending score (as
+/// nms_per_class returns them); the order is kept.
+void suppress_across_classes(std::vector<Candidate>& detections, float threshold);
+
 /// Where the network's input came from: the crop of the colour image that was resized to it.
 struct RoiPx {
   int x = 0;

@@ -269,6 +269,8 @@ void SsdDetector::configure(Config& cfg) {
     fail("variances", "must be [v0, v1], both > 0");
   if (!(p.score_threshold >= 0 && p.score_threshold <= 1)) fail("score_threshold", "must be in 0 ... 1");
   if (!(p.nms_threshold >= 0 && p.nms_threshold <= 1)) fail("nms_threshold", "must be in 0 ... 1");
+  if (!(p.cross_class_nms_threshold >= 0 && p.cross_class_nms_threshold <= 1))
+    fail("cross_class_nms_threshold", "must be in 0 ... 1 (1: off)");
   if (p.top_k < 0) fail("top_k", "must be >= 0 (0: all)");
   if (p.candidates_per_class < 0) fail("candidates_per_class", "must be >= 0 (0: all)");
 
@@ -572,15 +574,16 @@ Status SsdDetector::process(Context& ctx) {
     decode_raw_heads(loc.ptr<float>(), conf.ptr<float>(), loc.size[1], conf.size[2], priors_,
                      static_cast<float>(params_.variances[0]), static_cast<float>(params_.variances[1]),
                      static_cast<float>(params_.score_threshold), keep_, cands_);
-    kept = nms_per_class(cands_, static_cast<float>(params_.nms_threshold), static_cast<int>(params_.top_k),
+    kept = nms_per_class(cands_, static_cast<float>(params_.nms_threshold), 0,
                          static_cast<int>(params_.candidates_per_class));
   } else {
     collect_detection_output(outs_[0], cands_);
     std::stable_sort(cands_.begin(), cands_.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-    if (params_.top_k > 0 && cands_.size() > static_cast<std::size_t>(params_.top_k))
-      cands_.resize(static_cast<std::size_t>(params_.top_k));
     kept.swap(cands_);
   }
+  suppress_across_classes(kept, static_cast<float>(params_.cross_class_nms_threshold));
+  if (params_.top_k > 0 && kept.size() > static_cast<std::size_t>(params_.top_k))
+    kept.resize(static_cast<std::size_t>(params_.top_k));
 
   Detections out;
   out.frame_id = image.frame_id;

@@ -54,6 +54,8 @@ namespace pipekit::ssd {
 ///   nms_threshold    float     0.45     IoU above this suppresses (raw heads)
 ///   top_k            int       200      most detections kept per image; 0: all
 ///   candidates_per_class int   0        raw heads: best candidates per class entering NMS; 0: all
+///   cross_class_nms_threshold float 1   then a box overlapping a better one of any class by
+///                                       more is dropped; 1: off
 ///   classes          [string]  []       class names (or ids) to keep; empty: all
 ///   backend          string    default  default | opencv | openvino | halide | vulkan | cuda | webnn | timvx
 ///   target           string    cpu      cpu | opencl | opencl_fp16 | myriad | vulkan | fpga | cuda |
@@ -81,6 +83,7 @@ class SsdDetector final : public Node {
     std::vector<double> variances{0.1, 0.2};
     double score_threshold = 0.5;
     double nms_threshold = 0.45;
+    double cross_class_nms_threshold = 1.0;
     std::int64_t top_k = 200;
     std::int64_t candidates_per_class = 0;
     std::vector<std::string> classes;
@@ -105,6 +108,9 @@ class SsdDetector final : public Node {
       v.field("variances", variances, "box-offset variances [v0 (centre), v1 (size)] of a raw-heads model");
       v.field("score_threshold", score_threshold, "lowest score kept").range(0, 1);
       v.field("nms_threshold", nms_threshold, "IoU above which a lower-scored box of a class is suppressed")
+          .range(0, 1);
+      v.field("cross_class_nms_threshold", cross_class_nms_threshold,
+              "after the per-class NMS, IoU above which a lower-scored box of any class is dropped; 1: off")
           .range(0, 1);
       v.field("top_k", top_k, "most detections kept per image; 0: all").min(0);
       v.field("candidates_per_class", candidates_per_class, "best candidates per class entering NMS; 0: all")

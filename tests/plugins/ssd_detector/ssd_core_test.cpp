@@ -192,6 +192,27 @@ TEST(Nms, PerClassLimitTakesTheBestCandidatesOfEachClassFirst) {
   EXPECT_FLOAT_EQ(kept[2].score, 0.4F);
 }
 
+TEST(Nms, AcrossClassesALowerScoredBoxOfAnyClassOverlappingAKeptOneIsDropped) {
+  // 0.9 class 1 and 0.8 class 2 on one object (IoU 0.6); 0.7 class 2 overlaps only the dropped one
+  // (IoU 0.5 with it, 0.2 with the kept one): kept; 0.6 class 3 elsewhere: kept.
+  const std::vector<Candidate> in = {box(1, 0.9F, 0, 0, 1, 1), box(2, 0.8F, 0.25F, 0, 1.25F, 1),
+                                     box(2, 0.7F, 0.75F, 0, 1.75F, 1), box(3, 0.6F, 5, 5, 6, 6)};
+  EXPECT_NEAR(iou(in[0], in[1]), 0.6, 1e-6);
+  EXPECT_NEAR(iou(in[0], in[2]), 0.25 / 1.75, 1e-6);
+  std::vector<Candidate> d = in;
+  suppress_across_classes(d, 0.5F);
+  ASSERT_EQ(d.size(), 3U);
+  EXPECT_FLOAT_EQ(d[0].score, 0.9F);
+  EXPECT_FLOAT_EQ(d[1].score, 0.7F);
+  EXPECT_FLOAT_EQ(d[2].score, 0.6F);
+  d = in;
+  suppress_across_classes(d, 0.6F);  // IoU 0.6 is not > 0.6: all kept
+  EXPECT_EQ(d.size(), 4U);
+  d = in;
+  suppress_across_classes(d, 1.0F);  // off
+  EXPECT_EQ(d.size(), 4U);
+}
+
 TEST(Mapping, NormalisedBoxesGoBackThroughTheRoi) {
   // A 640 x 320 crop at (100, 50): x_img = 100 + x_n * 640, y_img = 50 + y_n * 320, whatever the
   // network's input size.

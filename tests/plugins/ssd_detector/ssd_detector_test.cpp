@@ -25,6 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 using pipekit::test_support::ran_ok;
 using pipekit::testing::NodeHarness;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 std::string data(const std::string& rel) { return std::string(PIPEKIT_SOURCE_DIR) + "/tests/data/ssd/" + rel; }
@@ -332,6 +333,8 @@ TEST(SsdDetectorErrors, BadParameters) {
   EXPECT_THAT(error_of(config_of("onnx_raw") + ", scale: 0}"), HasSubstr("parameter 'scale': must be a finite number > 0"));
   EXPECT_THAT(error_of(config_of("onnx_raw") + ", variances: [0.1]}"),
               HasSubstr("parameter 'variances': must be [v0, v1], both > 0"));
+  EXPECT_THAT(error_of(config_of("onnx_raw") + ", cross_class_nms_threshold: 1.5}"),
+              AllOf(HasSubstr("cross_class_nms_threshold"), HasSubstr("above its maximum 1")));
   EXPECT_THAT(error_of(config_of("onnx_raw") + ", classes: [blue_block]}"),
               HasSubstr("parameter 'classes': 'blue_block' is not a class of the model (classes: red_block, green_block)"));
   EXPECT_THAT(error_of(config_of("onnx_raw") + ", classes: ['3']}"),
