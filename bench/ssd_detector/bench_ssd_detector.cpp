@@ -166,19 +166,9 @@ void sample_case(benchmark::State& state, const std::string& yaml) {
   if (y["variances"]) var = y["variances"].as<std::vector<float>>();
   cv::dnn::Net net = cv::dnn::readNet(model.string(), config.string());
   const std::vector<std::string> names = net.getUnconnectedOutLayersNames();
-  std::vector<ssd::Prior> priors;
-  if (y["priors"]) {
-    ssd::PriorConfig pc;
-    const YAML::Node pr = y["priors"];
-    pc.steps = pr["steps"].as<std::vector<double>>();
-    for (const auto& fm : pr["feature_maps"]) pc.feature_maps.push_back({fm[0].as<int>(), fm[1].as<int>()});
-    pc.min_sizes = pr["min_sizes"].as<std::vector<std::vector<double>>>();
-    if (pr["max_sizes"]) pc.max_sizes = pr["max_sizes"].as<std::vector<std::vector<double>>>();
-    if (pr["aspect_ratios"]) pc.aspect_ratios = pr["aspect_ratios"].as<std::vector<std::vector<double>>>();
-    if (pr["clip"]) pc.clip = pr["clip"].as<bool>();
-    if (pr["flip"]) pc.flip = pr["flip"].as<bool>();
-    priors = ssd::make_priors(pc, size[0], size[1]);
-  }
+  // The priors the node built from detector.yaml and checked against the model's outputs: a second
+  // reading of `priors:` here could disagree with the node's (it once missed `flip`).
+  const std::vector<ssd::Prior>& priors = probe.priors();
   const cv::Mat full = frame_bgr();
   cv::Rect roi(0, 0, full.cols, full.rows);
   if (y["roi"] && y["roi"].size() == 4) {
@@ -193,13 +183,6 @@ void sample_case(benchmark::State& state, const std::string& yaml) {
   net.setInput(cv::dnn::blobFromImage(frame, scale, cv::Size(size[0], size[1]), cv::Scalar(mean[0], mean[1], mean[2]),
                                       swap_rb, false));
   net.forward(outs, names);
-  if (outs.size() == 2 && static_cast<std::size_t>(outs[names[0] == "loc" ? 0 : 1].size[1]) != priors.size()) {
-    // The sample reads priors as the node does; a layout it got wrong would decode garbage.
-    state.SkipWithError(("the model has " + std::to_string(outs[names[0] == "loc" ? 0 : 1].size[1]) +
-                         " priors, detector.yaml's priors give " + std::to_string(priors.size()))
-                            .c_str());
-    return;
-  }
   for (auto _ : state) {
     const cv::Mat blob = cv::dnn::blobFromImage(frame, scale, cv::Size(size[0], size[1]),
                                                 cv::Scalar(mean[0], mean[1], mean[2]), swap_rb, false);

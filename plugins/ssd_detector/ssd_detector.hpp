@@ -135,6 +135,10 @@ class SsdDetector final : public Node {
 
   enum class Layout { kDetectionOutput, kRawHeads };
 
+  /// After configure(): the priors a raw-heads model is decoded against, checked against its outputs
+  /// (empty for a DetectionOutput model). For benchmarks that decode the same outputs themselves.
+  [[nodiscard]] const std::vector<Prior>& priors() const { return priors_; }
+
  private:
   /// Fills blob_ from the roi of `image`; "" or why the image cannot be used.
   std::string preprocess(const Image& image, const RoiPx& roi);
