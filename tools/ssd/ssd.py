@@ -236,7 +236,7 @@ def match(gt_boxes, gt_labels, priors, variances, iou_threshold=0.5, relative=0.
     iou = box_iou(gt_boxes, center_to_corners(priors))        # [G, P]
     best_gt_iou, best_gt = iou.max(0)                          # per prior
     best_prior_iou, best_prior = iou.max(1)                    # per gt
-    threshold = torch.full((P,), iou_threshold)
+    threshold = iou_threshold            # per prior, from the box it overlaps most, with `relative`
     if relative > 0:
         threshold = torch.clamp(relative * best_prior_iou, min=iou_threshold)[best_gt]
     best_gt_iou.index_fill_(0, best_prior, 2.0)
