@@ -247,6 +247,9 @@ class Occlusion(unittest.TestCase):
             write_dataset(data, n=1)
             with self.assertRaisesRegex(train.ConfigError, r"--occlude must be a probability, 0 ... 1 \(got 1.5\)"):
                 train.train(train.parse_args(["--data", data, "--out", tmp, "--occlude", "1.5"]), lambda s: None)
+            with self.assertRaisesRegex(train.ConfigError, r"--match-relative must be in 0 ... 1 .*got -0.8\)"):
+                train.train(train.parse_args(["--data", data, "--out", tmp, "--match-relative", "-0.8"]),
+                            lambda s: None)
             with self.assertRaisesRegex(train.ConfigError, r"--init: .*nope.pt does not exist"):
                 train.train(train.parse_args(["--data", data, "--out", tmp, "--init", os.path.join(tmp, "nope.pt")]),
                             lambda s: None)

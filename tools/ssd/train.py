@@ -464,6 +464,8 @@ def train(a, log):
         raise ConfigError("--batch must be >= 1 and --epochs > 0")
     if not 0.0 <= a.occlude <= 1.0:
         raise ConfigError(f"--occlude must be a probability, 0 ... 1 (got {a.occlude})")
+    if not 0.0 <= a.match_relative <= 1.0:
+        raise ConfigError(f"--match-relative must be in 0 ... 1 (0: SSD's fixed 0.5; got {a.match_relative})")
 
     if a.resume and a.init:
         raise ConfigError("--resume continues <out>/checkpoint.pt and --init starts afresh from another "
