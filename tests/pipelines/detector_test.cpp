@@ -45,23 +45,22 @@ std::map<std::string, ClassRow> read_per_class(const fs::path& csv, double* map_
 
 class Detector : public Pipelines {
  protected:
-  /// Two new random scenes (camera seed 901: the dataset used 1), nine images each. Objects less than
-  /// `difficult_below` visible are labelled difficult (ignored).
-  fs::path make_scenes(double difficult_below = 0.5) {
+  /// Two new random scenes (camera seed 901: the dataset used 1), nine images each, labelled as the
+  /// dataset is: objects less than half visible are difficult (ignored).
+  fs::path make_scenes() {
     const fs::path voc = dir_ / "voc";
     const Process p =
         pipe_run(pipeline("make_dataset.yaml") +
                  " --deterministic --set camera.frames=2 --set camera.seed=901 --set writer.expected_images=18"
-                 " --set annotate.difficult_visible_fraction=" +
-                 std::to_string(difficult_below) + " --set writer.folder=" + voc.string());
+                 " --set writer.folder=" + voc.string());
     EXPECT_EQ(p.status, 0) << p.output;
     return voc / "VOCdevkit" / "VOC2007";
   }
 
   // In a known simulated scene, the shipped model at its own score threshold finds every (not difficult)
   // object with the right class and at least the given IoU. Ground truth as the simulator labels it
-  // (annotate: objects at least a quarter visible; those under make_scenes' difficult_below are
-  // difficult and ignored); the un-augmented frames only (000000, 000001). A detection of the wrong class leaves its object unfound,
+  // (annotate: objects at least a quarter visible; those under half visible are difficult and
+  // ignored); the un-augmented frames only (000000, 000001). A detection of the wrong class leaves its object unfound,
   // so tp == gt per class checks the class too.
   void expect_every_object_found(const fs::path& root, double iou) {
     std::ofstream(root / "ImageSets" / "Main" / "originals.txt") << "000000\n000001\n";
@@ -108,13 +107,12 @@ TEST_F(Detector, EvaluateDetectorScoresTheShippedModelOnNewScenes) {
   EXPECT_THAT(text.str(), HasSubstr("| **mAP (11-point, VOC2007)** |"));
 }
 
-// Every object at least 60 % visible, at VOC's IoU >= 0.5 and at the tighter IoU >= 0.7. The objects
-// between half and 60 % visible are the borderline of the dataset's own labels (under half visible is
-// difficult there): one of these scenes has such a coke can, half hidden behind a bottle, which the
-// shipped model scores below its threshold (docs/training.md). The held-out split's mAP counts them.
-TEST_F(Detector, ShippedModelFindsEveryObjectOfAKnownSceneAtVocIoU) { expect_every_object_found(make_scenes(0.6), 0.5); }
+// Every object the dataset labels (difficult: under half visible, ignored), at VOC's IoU >= 0.5 and at
+// the tighter IoU >= 0.7. One of these scenes has a coke can about 55 % visible, its left side behind a
+// bottle: the borderline of the labels, which the previous model scored 0.16 (docs/training.md).
+TEST_F(Detector, ShippedModelFindsEveryObjectOfAKnownSceneAtVocIoU) { expect_every_object_found(make_scenes(), 0.5); }
 
-TEST_F(Detector, ShippedModelFindsEveryObjectOfAKnownSceneAtIoU07) { expect_every_object_found(make_scenes(0.6), 0.7); }
+TEST_F(Detector, ShippedModelFindsEveryObjectOfAKnownSceneAtIoU07) { expect_every_object_found(make_scenes(), 0.7); }
 
 }  // namespace
 }  // namespace pipekit::pipelines::test

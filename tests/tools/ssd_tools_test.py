@@ -36,6 +36,7 @@ SMALL = {
     "priors": {"steps": [8, 16, 32], "feature_maps": [[12, 8], [6, 4], [3, 2]],
                "min_sizes": [[12], [24], [40]], "max_sizes": [[24], [40], [64]],
                "aspect_ratios": [[0.5], [0.5, 1 / 3], [0.5, 1 / 3]], "clip": False, "flip": False},
+    "cross_class_nms_threshold": 0.5,
 }
 
 
@@ -125,6 +126,31 @@ class Priors(unittest.TestCase):
         cfg.validate(train.DEFAULTS["input_size"])
         self.assertEqual([cfg.priors_per_cell(k) for k in range(3)], [8, 8, 4])
         self.assertEqual(len(ssd.make_priors(cfg, train.DEFAULTS["input_size"])), 15744)
+
+    def test_the_default_layout_is_the_shipped_models(self):
+        # train.DEFAULTS is models/tabletop20_ssd's configuration: its priors are the 8,448 rows of the
+        # model's loc output, and the thresholds are what its detector.yaml gives the node.
+        cfg = ssd.PriorConfig(**train.DEFAULTS["priors"])
+        cfg.validate(train.DEFAULTS["input_size"])
+        self.assertEqual([cfg.priors_per_cell(k) for k in range(3)], [3, 8, 8])
+        self.assertEqual(len(ssd.make_priors(cfg, train.DEFAULTS["input_size"])), 8448)
+        shipped = os.path.join(os.path.dirname(train.__file__), "..", "..", "models", "tabletop20_ssd", "detector.yaml")
+        with open(shipped) as f:
+            det = yaml.safe_load(f)
+        for k in ("input_size", "roi", "variances", "score_threshold", "nms_threshold", "top_k",
+                  "cross_class_nms_threshold"):
+            self.assertEqual(det[k], train.DEFAULTS[k], k)
+        for k, v in det["priors"].items():
+            self.assertEqual(v, train.DEFAULTS["priors"][k], k)
+
+    def test_the_previous_models_layout_is_kept(self):
+        with open(os.path.join(os.path.dirname(train.__file__), "priors_d.json")) as f:
+            over = json.load(f)
+        self.assertEqual(set(over) - set(train.DEFAULTS), set())  # make_config takes every key
+        cfg = ssd.PriorConfig(**over["priors"])
+        cfg.validate(train.DEFAULTS["input_size"])
+        self.assertEqual([cfg.priors_per_cell(k) for k in range(3)], [4, 6, 6])
+        self.assertEqual(len(ssd.make_priors(cfg, train.DEFAULTS["input_size"])), 9024)
 
     def test_feature_maps_must_match_the_input(self):
         cfg = ssd.PriorConfig(**SMALL["priors"])
@@ -308,6 +334,7 @@ class TrainAndExport(unittest.TestCase):
             self.assertEqual(det["priors"]["feature_maps"], [[12, 8], [6, 4], [3, 2]])
             self.assertEqual(det["variances"], [0.1, 0.2])
             self.assertIs(det["priors"]["flip"], False)   # tall priors only, as the shipped model
+            self.assertEqual(det["cross_class_nms_threshold"], 0.5)
             with open(os.path.join(out, "training.json")) as f:
                 cov = json.load(f)["prior_coverage"]
             self.assertEqual(cov["boxes"], 10)             # 6 images x 2 boxes, 2 of them difficult

@@ -42,18 +42,23 @@ DEFAULTS = {
     "mean": [127.5, 127.5, 127.5],
     "scale": 1.0 / 127.5,
     "arch": "lite",
+    # Fitted to the dataset's boxes (docs/training.md, "Priors fitted to the boxes"): upright only,
+    # aspect ratios as width / height. The layout of the model shipped before is priors_d.json.
     "priors": {
         "steps": [8, 16, 32],
         "feature_maps": [[48, 32], [24, 16], [12, 8]],
-        "min_sizes": [[24], [48], [80]],
-        "max_sizes": [[48], [80], [128]],
-        "aspect_ratios": [[2], [2, 3], [2, 3]],
+        "min_sizes": [[24], [40, 56], [80, 112]],
+        "max_sizes": [[40], [56, 80], [112, 160]],
+        "aspect_ratios": [[0.5], [0.5, 1 / 3], [0.5, 1 / 3]],
         "clip": False,
+        "flip": False,
     },
     "variances": [0.1, 0.2],
     "score_threshold": 0.3,
     "nms_threshold": 0.45,
     "top_k": 200,
+    # ssd_detector's step across classes after the per-class NMS (docs/detector.md); 1: off.
+    "cross_class_nms_threshold": 0.6,
 }
 
 
@@ -372,6 +377,7 @@ def write_model_folder(model, cfg, out: str, tolerance=1e-4, check_images=None, 
         f"score_threshold: {cfg['score_threshold']}",
         f"nms_threshold: {cfg['nms_threshold']}",
         f"top_k: {cfg['top_k']}",
+        f"cross_class_nms_threshold: {cfg.get('cross_class_nms_threshold', 1.0)}",
     ]
     with open(os.path.join(out, "detector.yaml"), "w", encoding="utf-8") as f:
         f.write("\n".join(lines) + "\n")
