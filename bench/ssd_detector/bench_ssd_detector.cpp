@@ -6,7 +6,7 @@
 //                           (its default INTER_LINEAR resize), setInput, forward, the same decoding
 //   ColorBlob               color_blob_detector's process()
 //   Resize                  cv::resize alone, INTER_AREA / INTER_LINEAR, integer / non-integer factor
-//   DecodeNms               decoding + per-class NMS alone on the shipped layout's 9,024 priors
+//   DecodeNms               decoding + per-class NMS alone on the previous model D's 9,024 priors
 //
 // Models: the ONNX test model (tests/data/ssd/onnx_raw), the shipped models/tabletop20_ssd (skipped
 // with a message when absent), and any detector.yaml given in $SSD_BENCH_MODELS (colon-separated).
@@ -18,6 +18,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -29,7 +30,6 @@
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "color_blob_detector.hpp"
 #include "pipekit/node.hpp"
@@ -152,40 +152,32 @@ void sample_case(benchmark::State& state, const std::string& yaml) {
     state.SkipWithError(e.what());
     return;
   }
-  const fs::path dir = fs::path(yaml).parent_path();
-  const YAML::Node y = YAML::LoadFile(yaml);
-  const fs::path model = dir / y["model"].as<std::string>();
-  const fs::path config = y["config"] ? dir / y["config"].as<std::string>() : fs::path();
-  const auto size = y["input_size"].as<std::vector<int>>();
-  const auto mean = y["mean"] ? y["mean"].as<std::vector<double>>() : std::vector<double>{0, 0, 0};
-  const double scale = y["scale"] ? y["scale"].as<double>() : 1.0;
-  const bool swap_rb = y["swap_rb"] && y["swap_rb"].as<bool>();
-  const float score = y["score_threshold"] ? y["score_threshold"].as<float>() : 0.5F;
-  const float nms = y["nms_threshold"] ? y["nms_threshold"].as<float>() : 0.45F;
-  std::vector<float> var{0.1F, 0.2F};
-  if (y["variances"]) var = y["variances"].as<std::vector<float>>();
-  cv::dnn::Net net = cv::dnn::readNet(model.string(), config.string());
-  const std::vector<std::string> names = net.getUnconnectedOutLayersNames();
-  // The priors the node built from detector.yaml and checked against the model's outputs: a second
-  // reading of `priors:` here could disagree with the node's (it once missed `flip`).
+  // The parameters and priors the node read from detector.yaml and checked against the model: a
+  // second reading of the file here could disagree with the node's (one of `priors:` missed `flip`).
+  const ssd::SsdDetector::Params& p = probe.params();
   const std::vector<ssd::Prior>& priors = probe.priors();
+  const cv::Size size(static_cast<int>(p.input_size[0]), static_cast<int>(p.input_size[1]));
+  const cv::Scalar mean(p.mean[0], p.mean[1], p.mean[2]);
+  const auto score = static_cast<float>(p.score_threshold);
+  const auto var0 = static_cast<float>(p.variances[0]);
+  const auto var1 = static_cast<float>(p.variances[1]);
+  cv::dnn::Net net = cv::dnn::readNet(p.model.string(), p.config.value.empty() ? std::string() : p.config.string());
+  const std::vector<std::string> names = net.getUnconnectedOutLayersNames();
   const cv::Mat full = frame_bgr();
   cv::Rect roi(0, 0, full.cols, full.rows);
-  if (y["roi"] && y["roi"].size() == 4) {
-    const auto r = y["roi"].as<std::vector<int>>();
-    roi = cv::Rect(r[0], r[1], r[2], r[3]);
+  if (p.roi.size() == 4) {
+    roi = cv::Rect(static_cast<int>(p.roi[0]), static_cast<int>(p.roi[1]), static_cast<int>(p.roi[2]),
+                   static_cast<int>(p.roi[3]));
   }
   const cv::Mat frame = full(roi);  // a view: the sample is handed the crop, as the node crops
   std::vector<cv::Mat> outs;
   std::vector<ssd::Candidate> cands;
   std::size_t found = 0;
   // One forward before timing, as the node makes one in configure().
-  net.setInput(cv::dnn::blobFromImage(frame, scale, cv::Size(size[0], size[1]), cv::Scalar(mean[0], mean[1], mean[2]),
-                                      swap_rb, false));
+  net.setInput(cv::dnn::blobFromImage(frame, p.scale, size, mean, p.swap_rb, false));
   net.forward(outs, names);
   for (auto _ : state) {
-    const cv::Mat blob = cv::dnn::blobFromImage(frame, scale, cv::Size(size[0], size[1]),
-                                                cv::Scalar(mean[0], mean[1], mean[2]), swap_rb, false);
+    const cv::Mat blob = cv::dnn::blobFromImage(frame, p.scale, size, mean, p.swap_rb, false);
     net.setInput(blob);
     net.forward(outs, names);
     cands.clear();
@@ -193,13 +185,15 @@ void sample_case(benchmark::State& state, const std::string& yaml) {
     if (outs.size() == 2) {
       const int li = names[0] == "loc" ? 0 : 1;
       ssd::decode_raw_heads(outs[li].ptr<float>(), outs[1 - li].ptr<float>(), outs[li].size[1], outs[1 - li].size[2],
-                            priors, var[0], var[1], score, {}, cands);
-      kept = ssd::nms_per_class(cands, nms, 200);
+                            priors, var0, var1, score, {}, cands);
+      kept = ssd::nms_per_class(cands, static_cast<float>(p.nms_threshold), 0);
     } else {
       const float* d = outs[0].ptr<float>();
       for (int i = 0; i < outs[0].size[2]; ++i, d += 7)
         if (d[0] >= 0 && d[2] >= score) kept.push_back({static_cast<int>(d[1]), d[2], d[3], d[4], d[5], d[6]});
     }
+    ssd::suppress_across_classes(kept, static_cast<float>(p.cross_class_nms_threshold));
+    if (p.top_k > 0 && kept.size() > static_cast<std::size_t>(p.top_k)) kept.resize(static_cast<std::size_t>(p.top_k));
     std::vector<ssd::BoxImg> boxes;
     for (const auto& c : kept) boxes.push_back(ssd::to_image(c, {roi.x, roi.y, roi.width, roi.height}));
     benchmark::DoNotOptimize(boxes.data());
@@ -241,8 +235,10 @@ void BM_Resize(benchmark::State& state) {
 }
 BENCHMARK(BM_Resize)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
-// Decoding + NMS alone at a low threshold: 9,024 priors x 20 classes of random scores (a softmax of
-// uniform logits), every 40th prior scoring one class high; `candidates_per_class` 0 (all) or 100.
+// Decoding + NMS alone at a low threshold: D's layout (tools/ssd/priors_d.json), 9,024 priors x 20
+// classes of random scores (a softmax of uniform logits), every 40th prior scoring one class high;
+// `candidates_per_class` 0 (all) or 100; `cross_class_nms_threshold` 1 (off) or 0.6 (the shipped
+// model's), which the node runs over every per-class survivor before `top_k`, as here.
 void BM_DecodeNms(benchmark::State& state) {
   ssd::PriorConfig pc;
   pc.steps = {8, 16, 32};
@@ -266,6 +262,7 @@ void BM_DecodeNms(benchmark::State& state) {
   }
   const auto threshold = static_cast<float>(state.range(0)) / 1000.0F;
   const auto limit = static_cast<int>(state.range(1));
+  const auto cross = static_cast<float>(state.range(2)) / 1000.0F;
   std::vector<ssd::Candidate> cands;
   std::size_t kept = 0;
   std::size_t candidates = 0;
@@ -273,12 +270,18 @@ void BM_DecodeNms(benchmark::State& state) {
     cands.clear();
     ssd::decode_raw_heads(loc.data(), conf.data(), P, C1, priors, 0.1F, 0.2F, threshold, {}, cands);
     candidates = cands.size();
-    kept = ssd::nms_per_class(cands, 0.45F, 200, limit).size();
+    if (cross >= 1.0F) {
+      kept = ssd::nms_per_class(cands, 0.45F, 200, limit).size();
+    } else {
+      std::vector<ssd::Candidate> k = ssd::nms_per_class(cands, 0.45F, 0, limit);
+      ssd::suppress_across_classes(k, cross);
+      kept = std::min<std::size_t>(k.size(), 200);
+    }
   }
   state.counters["candidates"] = static_cast<double>(candidates);
   state.counters["kept"] = static_cast<double>(kept);
 }
-BENCHMARK(BM_DecodeNms)->ArgsProduct({{300, 30}, {0, 100}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DecodeNms)->ArgsProduct({{300, 30}, {0, 100}, {1000, 600}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 int register_models() {
   std::vector<std::pair<std::string, std::string>> models = {

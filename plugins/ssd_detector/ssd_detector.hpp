@@ -138,6 +138,9 @@ class SsdDetector final : public Node {
   /// After configure(): the priors a raw-heads model is decoded against, checked against its outputs
   /// (empty for a DetectionOutput model). For benchmarks that decode the same outputs themselves.
   [[nodiscard]] const std::vector<Prior>& priors() const { return priors_; }
+  /// After configure(): the parameters in force, model_config's merged with the pipeline's and the
+  /// paths resolved. For benchmarks that run the same model outside the node.
+  [[nodiscard]] const Params& params() const { return params_; }
 
  private:
   /// Fills blob_ from the roi of `image`; "" or why the image cannot be used.
